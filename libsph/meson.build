@@ -1,0 +1,77 @@
+# The C library.  Built-in kernel and EOS tables are found by scanning their
+# folders at configure time (tools/build/gen_registry.py), so adding a kernel
+# or an EOS is one new file (and `meson setup --reconfigure`).
+sph_inc = include_directories('include')
+sph_src_inc = include_directories('src')
+
+gen_registry = files('../tools/build/gen_registry.py')
+kernel_builtin = configure_file(
+  output: 'builtin_kernels.c',
+  command: [python, gen_registry, 'kernel', meson.current_source_dir() / 'src' / 'kernels'],
+  capture: true,
+)
+eos_builtin = configure_file(
+  output: 'builtin_eos.c',
+  command: [python, gen_registry, 'eos', meson.current_source_dir() / 'src' / 'eos'],
+  capture: true,
+)
+kernel_table_sources = run_command(python, gen_registry, 'kernel-files',
+  meson.current_source_dir() / 'src' / 'kernels', check: true).stdout().strip().split('\n')
+eos_table_sources = run_command(python, gen_registry, 'eos-files',
+  meson.current_source_dir() / 'src' / 'eos', check: true).stdout().strip().split('\n')
+
+sph_sources = files(
+  'src/errors.c',
+  'src/params.c',
+  'src/sim.c',
+  'src/particles.c',
+  'src/fields.c',
+  'src/neighbours.c',
+  'src/halos.c',
+  'src/rates.c',
+  'src/eos_update.c',
+  'src/integrate.c',
+  'src/diagnostics.c',
+  'src/kernels/kernel_registry.c',
+  'src/kernels/kernel_sampled.c',
+  'src/eos/eos_registry.c',
+  'src/eos/binodal.c',
+  'src/io/hdf5_util.c',
+  'src/io/snapshot_write.c',
+  'src/io/snapshot_read.c',
+  'src/io/xdmf.c',
+)
+foreach f : kernel_table_sources
+  sph_sources += files('src/kernels' / f)
+endforeach
+foreach f : eos_table_sources
+  sph_sources += files('src/eos' / f)
+endforeach
+
+sph_map = meson.current_source_dir() / 'libsph.map'
+libsph = library('sph',
+  sph_sources, kernel_builtin, eos_builtin,
+  include_directories: [sph_inc, sph_src_inc],
+  c_args: ['-DSPH_BUILDING_LIBRARY'],
+  dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep],
+  gnu_symbol_visibility: 'hidden',
+  link_args: cc.get_supported_link_arguments('-Wl,--version-script=' + sph_map),
+  link_depends: sph_map,
+  version: meson.project_version(),
+  soversion: meson.project_version().split('.')[0],
+  install: true,
+)
+
+# For the tests: the library's private headers too (white-box tests).
+libsph_dep = declare_dependency(link_with: libsph, include_directories: sph_inc)
+libsph_private_dep = declare_dependency(link_with: libsph,
+  include_directories: [sph_inc, sph_src_inc], dependencies: [gsl_dep, hdf5_dep, m_dep])
+
+install_headers('include/sph/sph.h', 'include/sph/sph_plugin.h', subdir: 'sph')
+
+pkg = import('pkgconfig')
+pkg.generate(libsph,
+  name: 'libsph',
+  description: 'Smoothed particle hydrodynamics of van der Waals liquid drops',
+  subdirs: [],
+)

@@ -1,0 +1,49 @@
+/*
+ * neighbours.h - cell lists over owned + halo particles.
+ *
+ * Cells are cubes of side >= the longest interaction radius (kernel support
+ * times max(h, H)), so every interacting pair lies in the same or adjacent
+ * cells.  Cells are keyed by their integer coordinates in the particles'
+ * bounding box and sorted by a stable radix sort; only occupied cells exist,
+ * so a few particles far away cost nothing.  Each occupied cell knows its
+ * occupied cells in the forward half of the stencil (1 in 1D, 4 in 2D,
+ * 13 in 3D), so a pass visits each unordered pair exactly once.
+ */
+#ifndef SPH_NEIGHBOURS_H
+#define SPH_NEIGHBOURS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define SPH_HALF_STENCIL_MAX 13
+
+typedef struct neighbour_grid {
+    int dim;
+    double cell_size;
+    double origin[3];
+    int64_t ncell[3];        /* cells per axis over the bounding box       */
+    size_t cap;              /* particle capacity of the arrays below     */
+    size_t n;                /* particles in the grid                     */
+    size_t *order;           /* particle indices sorted by cell           */
+    uint64_t *key;           /* cell key of order[k]                      */
+    size_t ncells;           /* occupied cells                            */
+    size_t cells_cap;
+    size_t *cell_start;      /* ncells + 1 offsets into order             */
+    int *cell_nnbr;          /* forward neighbours of each cell           */
+    size_t *cell_nbr;        /* SPH_HALF_STENCIL_MAX per cell              */
+    /* scratch */
+    uint64_t *tmp_key;
+    size_t *tmp_idx;
+    size_t hash_cap;
+    size_t *hash;            /* cell index + 1, 0 empty                    */
+} neighbour_grid;
+
+/* (Re)build over n particles at x[d][i], with cells of side >= radius. */
+int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
+               double radius, char *err, size_t errlen);
+void grid_free(neighbour_grid *g);
+/* Cell keys of particles in their stable cell order: perm[k] is the k-th
+ * particle of [0, n_owned) in cell order (for the locality re-sort). */
+void grid_owned_order(const neighbour_grid *g, size_t n_owned, size_t *perm);
+
+#endif

@@ -1,0 +1,157 @@
+/*
+ * sim.h - the private definition of a simulation (the opaque sph_sim).
+ *
+ * Particle data is a structure of arrays.  Indices [0, n_owned) are the
+ * particles this simulation owns and integrates; [n_owned, n_total) are halo
+ * copies (periodic images now, other ranks' particles once MPI arrives).
+ * Neighbour grid and pair passes run over owned + halo particles and only
+ * ever write rates into owned ones, so a pair (owned a, halo b) contributes to
+ * a alone and its mirror pair contributes to a's owner on the other side.
+ */
+#ifndef SPH_SIM_H
+#define SPH_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "sph/sph.h"
+#include "sph/sph_plugin.h"
+#include "kernels/kernel_sampled.h"
+#include "neighbours.h"
+
+#define SPH_ERRMSG_LEN 512
+
+enum density_mode { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION, DENSITY_NORMALIZED };
+enum heat_flux_mode { HEAT_SINGLE_STEP = 0, HEAT_TWO_STEP, HEAT_NONE };
+enum integrator_kind { INTEGRATOR_LEAPFROG = 0, INTEGRATOR_MIDPOINT };
+enum thermostat_kind { THERMOSTAT_NONE = 0, THERMOSTAT_SCALING, THERMOSTAT_ABSOLUTE };
+enum temperature_density { TDENS_SHORT = 0, TDENS_LONG };
+
+/* Numeric parameters; each has a row in the key table of params.c. */
+typedef struct sim_params {
+    double h, H;                 /* H <= 0 before init means "2 h"         */
+    double dt;                   /* 0: adaptive                            */
+    double cfl, c_visc, c_cond, c_force;
+    double dt_min;               /* a step below this is a collapse        */
+    double eta, zeta, kappa;
+    double g[3];
+    double box_min[3], box_max[3];
+    double thermostat_T, thermostat_every, thermostat_until, thermostat_tau;
+    double artificial_stress, artificial_stress_n, artificial_stress_dx;
+    double heat_eps;             /* 0.01 in r^2 + heat_eps h^2             */
+    double resort_every;         /* steps between physical re-sorts        */
+} sim_params;
+
+typedef struct sim_options {
+    int density, heat_flux, integrator, thermostat, temperature_density;
+    unsigned periodic;           /* bit d set: periodic along axis d       */
+} sim_options;
+
+/* Per-particle arrays.  Tensors are stored as dim*dim component arrays
+ * (row-major component index i*dim + j). */
+typedef struct particle_arrays {
+    size_t cap;
+    double *x[3], *v[3], *a[3];
+    double *m, *rho, *rhoH, *drho, *e, *de;
+    double *T, *p, *pc, *cs;     /* derived: temperature, short and
+                                    cohesive pressure, sound speed          */
+    double *S[9];                /* S/rho^2 with S = -p I + sigma          */
+    double *q[3];                /* two-step heat flux q/rho^2             */
+    double *wsum;                /* normalised summation denominator       */
+    double *nnb;                 /* short-range neighbour count            */
+    int64_t *id;                 /* order of addition                      */
+} particle_arrays;
+
+/* A copy of the integrated state, to restore the last good step. */
+typedef struct state_backup {
+    size_t cap;
+    double *x[3], *v[3], *a[3], *rho, *drho, *e, *de;
+    int64_t *id;
+    double time, dt;
+    long step;
+} state_backup;
+
+struct sph_sim {
+    int dim;
+    int failed;                  /* created/read with an error: unusable    */
+    int initialised;
+    const sph_kernel_type *kernel;
+    const sph_eos_type *eos;
+    double eos_params[SPH_EOS_MAX_PARAMS];
+    sim_params par;
+    sim_options opt;
+
+    size_t n_owned, n_total;
+    particle_arrays pa;
+    /* halo bookkeeping: halo k (index n_owned + k) copies owned src[k],
+     * displaced by shift */
+    size_t halo_cap;
+    size_t *halo_src;
+    double *halo_shift[3];
+
+    kernel_sampled wh, wH;       /* kernel sampled at h and at H           */
+    neighbour_grid grid;
+    state_backup backup;
+
+    double time, dt;
+    long step;
+    double min_pair_distance;
+    double max_density;          /* from the EOS, +inf if none             */
+    double as_wdx;               /* artificial stress: W(dx, h)            */
+
+    char errmsg[SPH_ERRMSG_LEN];
+};
+
+/* ---- errors (errors.c) ---- */
+/* Record a formatted message on sim and return code. */
+int sim_fail(sph_sim *sim, int code, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+void sim_clear_error(sph_sim *sim);
+/* Common entry checks: sim non-NULL and not a failed handle. */
+int sim_check_usable(const sph_sim *sim);
+
+/* ---- parameters (params.c) ---- */
+void params_set_defaults(sph_sim *sim);
+/* Resolve defaults that depend on others (H = 2h) and validate the set as a
+ * whole before init. */
+int params_finalise(sph_sim *sim);
+
+/* ---- particles (particles.c) ---- */
+int particles_reserve(sph_sim *sim, size_t cap);
+void particles_free(particle_arrays *pa);
+/* Permute owned particles into the order perm (perm[k] = old index of the
+ * particle that goes to k).  Uses backup arrays as scratch. */
+int particles_permute(sph_sim *sim, const size_t *perm);
+int backup_save(sph_sim *sim);
+void backup_restore(sph_sim *sim);
+void backup_free(state_backup *b);
+
+/* ---- physics (rates.c) ---- */
+/* Build halos and grid, then compute every rate (a, drho, de) and derived
+ * quantity of owned particles for the current state. */
+int rates_compute(sph_sim *sim);
+/* Derived per-particle thermodynamics of owned particles from rho, rhoH, e:
+ * T, p, pc, cs.  (eos_update.c) */
+int eos_update(sph_sim *sim);
+/* e from T for owned particles (init, thermostat). */
+int eos_energy_from_temperature(sph_sim *sim, size_t n, const double *rho,
+                                const double *T, double *e);
+
+/* ---- halos (halos.c) ---- */
+int halos_build(sph_sim *sim);       /* wrap owned into box, make images  */
+void halos_refresh_positions(sph_sim *sim);
+
+/* ---- integration (integrate.c) ---- */
+int integrate_step(sph_sim *sim);
+double timestep_compute(const sph_sim *sim);
+void thermostat_apply(sph_sim *sim);
+/* NaN / density-limit check of owned particles; message on failure. */
+int state_check(sph_sim *sim);
+
+/* ---- snapshot helpers used by io/ ---- */
+/* The field value of owned particle i (component c). */
+double field_value(const sph_sim *sim, int field_index, size_t i, int comp);
+
+#endif

@@ -1,0 +1,33 @@
+project('libsph', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>= 1.1.0',
+  default_options: [
+    'c_std=c99',
+    'warning_level=3',        # -Wall -Wextra -Wpedantic
+    'buildtype=debugoptimized',
+    'b_ndebug=if-release',
+  ],
+)
+
+cc = meson.get_compiler('c')
+# Warnings are errors in CI; locally `-Dwerror=true` does the same.
+if get_option('werror') == false and run_command('sh', '-c', 'test "$CI" = true', check: false).returncode() == 0
+  add_project_arguments('-Werror', language: 'c')
+endif
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language: 'c')
+
+python = import('python').find_installation('python3', pure: false)
+m_dep = cc.find_library('m', required: false)
+gsl_dep = dependency('gsl')
+hdf5_dep = dependency('hdf5', language: 'c')
+threads_dep = dependency('threads')
+
+subdir('libsph')
+subdir('cases/c')
+if get_option('python')
+  subdir('pysph_front')
+endif
+if get_option('tests')
+  subdir('tests')
+endif

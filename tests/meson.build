@@ -1,0 +1,22 @@
+# C unit tests (suite 'c'), slow physics runs (suite 'slow') and the pytest
+# suites (suite 'python', see tests/python/meson.build).
+c_tests = {
+  'kernels': 'c/test_kernels.c',
+  'eos': 'c/test_eos.c',
+  'neighbours': 'c/test_neighbours.c',
+  'errors': 'c/test_errors.c',
+  'conservation': 'c/test_conservation.c',
+  'unsplit_eos': 'c/test_unsplit_eos.c',
+  'heat_conduction': 'c/test_heat_conduction.c',
+  'snapshot': 'c/test_snapshot.c',
+}
+foreach name, src : c_tests
+  exe = executable('test_' + name, src, 'c/check.c',
+    dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep])
+  test(name, exe, suite: 'c', timeout: 300,
+       workdir: meson.current_build_dir())
+endforeach
+
+if get_option('python')
+  subdir('python')
+endif
