@@ -49,7 +49,7 @@ foreach f : eos_table_sources
 endforeach
 
 sph_map = meson.current_source_dir() / 'libsph.map'
-libsph = library('sph',
+libsph_both = both_libraries('sph',
   sph_sources, kernel_builtin, eos_builtin,
   include_directories: [sph_inc, sph_src_inc],
   c_args: ['-DSPH_BUILDING_LIBRARY'],
@@ -62,10 +62,19 @@ libsph = library('sph',
   install: true,
 )
 
-# For the tests: the library's private headers too (white-box tests).
+libsph = libsph_both.get_shared_lib()
+# The Python extension links the static archive, so an installed wheel needs
+# no rpath or environment variable to find libsph.
+libsph_static = libsph_both.get_static_lib()
+
 libsph_dep = declare_dependency(link_with: libsph, include_directories: sph_inc)
-libsph_private_dep = declare_dependency(link_with: libsph,
-  include_directories: [sph_inc, sph_src_inc], dependencies: [gsl_dep, hdf5_dep, m_dep])
+libsph_static_dep = declare_dependency(link_with: libsph_static, include_directories: sph_inc,
+  dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep])
+# For the tests: the library's private headers too (white-box tests).
+# White-box tests call private functions, hidden in the shared library: they
+# link the static archive.
+libsph_private_dep = declare_dependency(link_with: libsph_static,
+  include_directories: [sph_inc, sph_src_inc], dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep])
 
 install_headers('include/sph/sph.h', 'include/sph/sph_plugin.h', subdir: 'sph')
 

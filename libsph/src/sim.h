@@ -57,6 +57,7 @@ typedef struct particle_arrays {
     double *S[9];                /* S/rho^2 with S = -p I + sigma          */
     double *q[3];                /* two-step heat flux q/rho^2             */
     double *wsum;                /* normalised summation denominator       */
+    double *R;                   /* artificial stress eps |p|/rho^2 (p < 0) */
     double *nnb;                 /* short-range neighbour count            */
     int64_t *id;                 /* order of addition                      */
 } particle_arrays;
@@ -64,7 +65,7 @@ typedef struct particle_arrays {
 /* A copy of the integrated state, to restore the last good step. */
 typedef struct state_backup {
     size_t cap;
-    double *x[3], *v[3], *a[3], *rho, *drho, *e, *de;
+    double *x[3], *v[3], *a[3], *rho, *drho, *e, *de, *rhoH;
     int64_t *id;
     double time, dt;
     long step;
@@ -95,8 +96,11 @@ struct sph_sim {
     double time, dt;
     long step;
     double min_pair_distance;
+    int64_t min_pair_id[2];      /* ids of the closest pair                */
     double max_density;          /* from the EOS, +inf if none             */
     double as_wdx;               /* artificial stress: W(dx, h)            */
+    double cv;                   /* de/dT of the EOS at the initial state  */
+    int rho_given;               /* initial density set by the user        */
 
     char errmsg[SPH_ERRMSG_LEN];
 };
@@ -132,23 +136,37 @@ void backup_free(state_backup *b);
 /* Build halos and grid, then compute every rate (a, drho, de) and derived
  * quantity of owned particles for the current state. */
 int rates_compute(sph_sim *sim);
+/* Halos, grid and the density pass only (rho by summation when
+ * force_summation, else as the density option says; rhoH): sph_init. */
+int rates_density(sph_sim *sim, int force_summation);
+/* Re-sort owned particles into cell order for memory locality. */
+int rates_resort(sph_sim *sim);
 /* Derived per-particle thermodynamics of owned particles from rho, rhoH, e:
  * T, p, pc, cs.  (eos_update.c) */
 int eos_update(sph_sim *sim);
-/* e from T for owned particles (init, thermostat). */
-int eos_energy_from_temperature(sph_sim *sim, size_t n, const double *rho,
-                                const double *T, double *e);
+/* e of owned particles from their T (init, thermostat, sph_set_field),
+ * with the density the temperature_density option selects. */
+int eos_energy_from_temperature(sph_sim *sim);
+/* Resolve parameters and sample the kernels at h and H: the part of
+ * sph_init that the snapshot reader shares (sim.c). */
+int sim_prepare(sph_sim *sim);
 
 /* ---- halos (halos.c) ---- */
 int halos_build(sph_sim *sim);       /* wrap owned into box, make images  */
+/* Copy owners' x (+ shift), v, m, rho, e, id into their halos. */
 void halos_refresh_positions(sph_sim *sim);
+/* Copy one per-particle array from owners into halos. */
+void halos_copy(sph_sim *sim, double *arr);
 
 /* ---- integration (integrate.c) ---- */
 int integrate_step(sph_sim *sim);
 double timestep_compute(const sph_sim *sim);
 void thermostat_apply(sph_sim *sim);
-/* NaN / density-limit check of owned particles; message on failure. */
-int state_check(sph_sim *sim);
+/* Blow-up check of owned particles: non-finite x, v, rho, e, density at or
+ * beyond the EOS limit, and (check_T) non-positive or non-finite T.
+ * Returns SPH_ERR_UNSTABLE with a message naming step, particle id and
+ * quantity. */
+int state_check(sph_sim *sim, int check_T);
 
 /* ---- snapshot helpers used by io/ ---- */
 /* The field value of owned particle i (component c). */

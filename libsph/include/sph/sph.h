@@ -132,8 +132,8 @@ SPH_API int sph_param_info(const sph_sim *sim, const char *key, double *lo,
 /* ---- particles ----------------------------------------------------------- */
 /* Append n particles.  pos and vel are row-major n x dim (vel may be NULL for
  * rest); mass and temperature have n entries each.  Only before sph_init.
- * Non-finite values, non-positive mass or temperature and coincident
- * particles are rejected (nothing is added then). */
+ * Non-finite values and non-positive mass or temperature are rejected
+ * (nothing is added then); coincident particles are rejected by sph_init. */
 SPH_API int sph_add_particles(sph_sim *sim, size_t n, const double *pos,
                               const double *vel, const double *mass,
                               const double *temperature);
@@ -170,8 +170,10 @@ SPH_API const sph_field_info *sph_field_find(const char *name);
  * which must hold exactly len = n * components doubles (ids as doubles). */
 SPH_API int sph_get_field(const sph_sim *sim, const char *name, double *out,
                           size_t len);
-/* Overwrite velocity, temperature or position (same layout) - for case
- * set-up and thermostats written by users; refused for derived fields. */
+/* Overwrite position, velocity or temperature (same layout) - for case
+ * set-up and thermostats written by users - and, before sph_init only, the
+ * initial density (otherwise computed by summation at sph_init).  Refused
+ * for derived fields. */
 SPH_API int sph_set_field(sph_sim *sim, const char *name, const double *in,
                           size_t len);
 

@@ -1,0 +1,55 @@
+/*
+ * diagnostics.c - global sums of the state: energies, momenta, temperature,
+ * speeds and the closest pair (from the last density pass).
+ */
+#include <math.h>
+#include <string.h>
+#include "sim.h"
+
+SPH_API int sph_diagnostics(const sph_sim *sim, sph_diag *out)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    sph_sim *s = (sph_sim *)sim; /* only the message changes */
+    if (!out)
+        return sim_fail(s, SPH_ERR_NULL, "sph_diagnostics: out is NULL");
+    if (out->size != sizeof(sph_diag))
+        return sim_fail(s, SPH_ERR_SIZE,
+                        "sph_diagnostics: out->size must be sizeof(sph_diag) = %zu, got %zu",
+                        sizeof(sph_diag), out->size);
+    if (!sim->initialised)
+        return sim_fail(s, SPH_ERR_STATE, "sph_diagnostics: call sph_init first");
+    const particle_arrays *pa = &sim->pa;
+    memset(out, 0, sizeof *out);
+    out->size = sizeof *out;
+    out->time = sim->time;
+    out->step = sim->step;
+    out->dt = sim->dt;
+    double umax2 = 0.0, nnb = 0.0;
+    for (size_t i = 0; i < sim->n_owned; i++) {
+        double m = pa->m[i], u2 = 0.0, r[3], u[3];
+        for (int d = 0; d < 3; d++) {
+            r[d] = d < sim->dim ? pa->x[d][i] : 0.0;
+            u[d] = d < sim->dim ? pa->v[d][i] : 0.0;
+            u2 += u[d] * u[d];
+            out->momentum[d] += m * u[d];
+        }
+        out->angular_momentum[0] += m * (r[1] * u[2] - r[2] * u[1]);
+        out->angular_momentum[1] += m * (r[2] * u[0] - r[0] * u[2]);
+        out->angular_momentum[2] += m * (r[0] * u[1] - r[1] * u[0]);
+        out->kinetic += 0.5 * m * u2;
+        out->internal += m * pa->e[i];
+        out->mean_temperature += pa->T[i];
+        if (u2 > umax2)
+            umax2 = u2;
+        nnb += pa->nnb[i];
+    }
+    double n = (double)sim->n_owned;
+    out->total = out->kinetic + out->internal;
+    out->mean_temperature /= n;
+    out->max_speed = sqrt(umax2);
+    out->min_pair_distance = sim->min_pair_distance;
+    out->mean_neighbours = nnb / n;
+    return SPH_OK;
+}

@@ -1,0 +1,232 @@
+/*
+ * integrate.c - time integration (METHOD.md 6-7): kick-drift-kick leapfrog
+ * (one rate evaluation per step) and Melean's midpoint scheme (two), the
+ * adaptive step, the thermostat and the blow-up check.
+ *
+ * Invariant between steps: a, drho, de hold the rates the next step starts
+ * from (leapfrog: evaluated at x^n with predicted v, e, rho; midpoint: at
+ * the state itself), and T, p, p_coh describe the state.  Both are stored in
+ * snapshots, so a restart continues bit for bit.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "sim.h"
+
+double timestep_compute(const sph_sim *sim)
+{
+    const particle_arrays *pa = &sim->pa;
+    const sim_params *p = &sim->par;
+    double h = p->h, cmax = 0.0, amax2 = 0.0, rho_min = HUGE_VAL;
+    for (size_t i = 0; i < sim->n_owned; i++) {
+        double u2 = 0.0, a2 = 0.0;
+        for (int d = 0; d < sim->dim; d++) {
+            u2 += pa->v[d][i] * pa->v[d][i];
+            a2 += pa->a[d][i] * pa->a[d][i];
+        }
+        double c = pa->cs[i] + sqrt(u2);
+        if (c > cmax) cmax = c;
+        if (a2 > amax2) amax2 = a2;
+        if (pa->rho[i] < rho_min) rho_min = pa->rho[i];
+    }
+    double dt = HUGE_VAL;
+    if (cmax > 0) dt = fmin(dt, p->cfl * h / cmax);
+    if (p->eta > 0) dt = fmin(dt, p->c_visc * rho_min * h * h / p->eta);
+    if (p->kappa > 0 && sim->opt.heat_flux != HEAT_NONE)
+        dt = fmin(dt, p->c_cond * rho_min * sim->cv * h * h / p->kappa);
+    if (amax2 > 0) dt = fmin(dt, p->c_force * sqrt(h / sqrt(amax2)));
+    return dt;
+}
+
+static int unstable(sph_sim *sim, size_t i, const char *what, double value, const char *why)
+{
+    return sim_fail(sim, SPH_ERR_UNSTABLE,
+                    "step %ld (time %g): particle %lld: %s = %g %s; the last good state "
+                    "(step %ld) is kept",
+                    sim->step + 1, sim->time, (long long)sim->pa.id[i], what, value, why,
+                    sim->backup.step);
+}
+
+int state_check(sph_sim *sim, int check_T)
+{
+    const particle_arrays *pa = &sim->pa;
+    for (size_t i = 0; i < sim->n_owned; i++) {
+        for (int d = 0; d < sim->dim; d++) {
+            if (!isfinite(pa->x[d][i]))
+                return unstable(sim, i, "position", pa->x[d][i], "is not finite");
+            if (!isfinite(pa->v[d][i]))
+                return unstable(sim, i, "velocity", pa->v[d][i], "is not finite");
+        }
+        if (!isfinite(pa->e[i]))
+            return unstable(sim, i, "internal_energy", pa->e[i], "is not finite");
+        if (!(pa->rho[i] > 0) || !isfinite(pa->rho[i]))
+            return unstable(sim, i, "density", pa->rho[i], "is not positive and finite");
+        if (pa->rho[i] >= sim->max_density) {
+            char why[96];
+            snprintf(why, sizeof why, "reached the EOS limit %g (1/b for vdw)", sim->max_density);
+            return unstable(sim, i, "density", pa->rho[i], why);
+        }
+        if (check_T && (!(pa->T[i] > 0) || !isfinite(pa->T[i])))
+            return unstable(sim, i, "temperature", pa->T[i], "is not positive and finite");
+    }
+    return SPH_OK;
+}
+
+/* Rates at the current (predicted) state, with the blow-up checks first so
+ * that an EOS never sees an impossible density. */
+static int evaluate(sph_sim *sim)
+{
+    int rc = state_check(sim, 0);
+    if (rc)
+        return rc;
+    rc = rates_compute(sim);
+    if (rc)
+        return rc;
+    return state_check(sim, 1);
+}
+
+static int leapfrog_step(sph_sim *sim, double dt)
+{
+    particle_arrays *pa = &sim->pa;
+    const state_backup *b = &sim->backup; /* the state at the step's start */
+    const size_t n = sim->n_owned;
+    const int dim = sim->dim, cont = sim->opt.density == DENSITY_CONTINUITY;
+    const double half = 0.5 * dt;
+    /* drift with the half-kicked velocity; rates at x^{n+1} see v, e, rho
+     * predicted to the full step with the old rates */
+    for (int d = 0; d < dim; d++)
+        for (size_t i = 0; i < n; i++) {
+            pa->x[d][i] = b->x[d][i] + dt * (b->v[d][i] + half * b->a[d][i]);
+            pa->v[d][i] = b->v[d][i] + dt * b->a[d][i];
+        }
+    for (size_t i = 0; i < n; i++) {
+        pa->e[i] = b->e[i] + dt * b->de[i];
+        if (cont)
+            pa->rho[i] = b->rho[i] + dt * b->drho[i];
+    }
+    int rc = evaluate(sim);
+    if (rc)
+        return rc;
+    /* second kick: the average of old and new rates */
+    for (int d = 0; d < dim; d++)
+        for (size_t i = 0; i < n; i++)
+            pa->v[d][i] = b->v[d][i] + half * (b->a[d][i] + pa->a[d][i]);
+    for (size_t i = 0; i < n; i++) {
+        pa->e[i] = b->e[i] + half * (b->de[i] + pa->de[i]);
+        if (cont)
+            pa->rho[i] = b->rho[i] + half * (b->drho[i] + pa->drho[i]);
+    }
+    return SPH_OK;
+}
+
+static void advance_from_start(sph_sim *sim, double dt)
+{
+    particle_arrays *pa = &sim->pa;
+    const state_backup *b = &sim->backup;
+    const size_t n = sim->n_owned;
+    const int cont = sim->opt.density == DENSITY_CONTINUITY;
+    /* x uses v (the rate of x) at the evaluation point, which the caller
+     * left in pa->v: copy it before overwriting */
+    for (int d = 0; d < sim->dim; d++)
+        for (size_t i = 0; i < n; i++) {
+            double vmid = pa->v[d][i];
+            pa->x[d][i] = b->x[d][i] + dt * vmid;
+            pa->v[d][i] = b->v[d][i] + dt * pa->a[d][i];
+        }
+    for (size_t i = 0; i < n; i++) {
+        pa->e[i] = b->e[i] + dt * pa->de[i];
+        if (cont)
+            pa->rho[i] = b->rho[i] + dt * pa->drho[i];
+    }
+}
+
+/* Melean, Sigalotti & Hasmy 2004: half step with the rates at the start,
+ * rates at the half step, full step from the start with those. */
+static int midpoint_step(sph_sim *sim, double dt)
+{
+    particle_arrays *pa = &sim->pa;
+    const state_backup *b = &sim->backup;
+    const size_t n = sim->n_owned;
+    const int cont = sim->opt.density == DENSITY_CONTINUITY;
+    const double half = 0.5 * dt;
+    for (int d = 0; d < sim->dim; d++)
+        for (size_t i = 0; i < n; i++) {
+            pa->x[d][i] = b->x[d][i] + half * b->v[d][i];
+            pa->v[d][i] = b->v[d][i] + half * b->a[d][i];
+        }
+    for (size_t i = 0; i < n; i++) {
+        pa->e[i] = b->e[i] + half * b->de[i];
+        if (cont)
+            pa->rho[i] = b->rho[i] + half * b->drho[i];
+    }
+    int rc = evaluate(sim);
+    if (rc)
+        return rc;
+    advance_from_start(sim, dt);
+    /* rates at the new state: the next step starts from them */
+    return evaluate(sim);
+}
+
+void thermostat_apply(sph_sim *sim)
+{
+    const sim_params *p = &sim->par;
+    if (sim->opt.thermostat == THERMOSTAT_NONE || !(sim->time < p->thermostat_until))
+        return;
+    long every = (long)p->thermostat_every;
+    if (sim->step % every != 0)
+        return;
+    particle_arrays *pa = &sim->pa;
+    const size_t n = sim->n_owned;
+    if (sim->opt.thermostat == THERMOSTAT_ABSOLUTE) {
+        for (size_t i = 0; i < n; i++)
+            pa->T[i] = p->thermostat_T;
+    } else {
+        double mean = 0.0;
+        for (size_t i = 0; i < n; i++)
+            mean += pa->T[i];
+        mean /= (double)n;
+        double lambda = p->thermostat_T / mean;
+        if (p->thermostat_tau > 0)
+            lambda = 1.0 + (lambda - 1.0) * fmin(1.0, (double)every * sim->dt / p->thermostat_tau);
+        for (size_t i = 0; i < n; i++)
+            pa->T[i] *= lambda;
+    }
+    /* e follows T through the caloric EOS; p follows e */
+    if (eos_energy_from_temperature(sim) == SPH_OK)
+        eos_update(sim);
+}
+
+int integrate_step(sph_sim *sim)
+{
+    double dt = sim->par.dt > 0 ? sim->par.dt : timestep_compute(sim);
+    if (sim->par.dt <= 0 && !(dt >= sim->par.dt_min && isfinite(dt)))
+        return sim_fail(sim, SPH_ERR_UNSTABLE,
+                        "step %ld (time %g): the adaptive time step %g fell below dt_min = %g; "
+                        "the state is unchanged",
+                        sim->step + 1, sim->time, dt, sim->par.dt_min);
+    if (sim->step % (long)sim->par.resort_every == 0) {
+        int rc = rates_resort(sim);
+        if (rc)
+            return rc;
+    }
+    int rc = backup_save(sim);
+    if (rc)
+        return rc;
+    rc = sim->opt.integrator == INTEGRATOR_MIDPOINT ? midpoint_step(sim, dt)
+                                                     : leapfrog_step(sim, dt);
+    if (rc == SPH_OK)
+        rc = eos_update(sim);
+    if (rc == SPH_OK)
+        rc = state_check(sim, 1);
+    if (rc) {
+        /* keep the last good state readable and steppable; keep the message */
+        backup_restore(sim);
+        eos_update(sim);
+        return rc;
+    }
+    sim->time += dt;
+    sim->dt = dt;
+    sim->step++;
+    thermostat_apply(sim);
+    return SPH_OK;
+}

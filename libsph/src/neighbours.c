@@ -1,0 +1,278 @@
+/*
+ * neighbours.c - cell lists: sort particles by cell key (stable radix sort,
+ * O(N)), list the occupied cells, and link each cell to its occupied
+ * neighbours in the forward half stencil through a hash of cell keys.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "neighbours.h"
+#include "sph/sph.h"
+
+#define RADIX_BITS 11
+#define RADIX_SIZE (1u << RADIX_BITS)
+
+void grid_free(neighbour_grid *g)
+{
+    free(g->order);
+    free(g->key);
+    free(g->tmp_key);
+    free(g->tmp_idx);
+    free(g->cell_start);
+    free(g->cell_nnbr);
+    free(g->cell_nbr);
+    free(g->hash);
+    memset(g, 0, sizeof *g);
+}
+
+static int grow_particles(neighbour_grid *g, size_t n)
+{
+    if (n <= g->cap)
+        return SPH_OK;
+    size_t cap = n + n / 2 + 16;
+    size_t *o = realloc(g->order, cap * sizeof *o);
+    if (o) g->order = o;
+    uint64_t *k = realloc(g->key, cap * sizeof *k);
+    if (k) g->key = k;
+    uint64_t *tk = realloc(g->tmp_key, cap * sizeof *tk);
+    if (tk) g->tmp_key = tk;
+    size_t *ti = realloc(g->tmp_idx, cap * sizeof *ti);
+    if (ti) g->tmp_idx = ti;
+    if (!o || !k || !tk || !ti)
+        return SPH_ERR_NOMEM;
+    g->cap = cap;
+    return SPH_OK;
+}
+
+static int grow_cells(neighbour_grid *g, size_t ncells)
+{
+    if (ncells + 1 <= g->cells_cap)
+        return SPH_OK;
+    size_t cap = ncells + ncells / 2 + 16;
+    size_t *s = realloc(g->cell_start, (cap + 1) * sizeof *s);
+    if (s) g->cell_start = s;
+    int *nn = realloc(g->cell_nnbr, cap * sizeof *nn);
+    if (nn) g->cell_nnbr = nn;
+    size_t *nb = realloc(g->cell_nbr, cap * SPH_HALF_STENCIL_MAX * sizeof *nb);
+    if (nb) g->cell_nbr = nb;
+    if (!s || !nn || !nb)
+        return SPH_ERR_NOMEM;
+    g->cells_cap = cap;
+    return SPH_OK;
+}
+
+/* Stable LSD radix sort of (key, order) pairs, only over the bits used. */
+static void radix_sort(neighbour_grid *g, size_t n, uint64_t max_key)
+{
+    uint64_t *k_in = g->key, *k_out = g->tmp_key;
+    size_t *i_in = g->order, *i_out = g->tmp_idx;
+    for (unsigned shift = 0; shift < 64 && (max_key >> shift) != 0; shift += RADIX_BITS) {
+        size_t count[RADIX_SIZE] = {0};
+        for (size_t k = 0; k < n; k++)
+            count[(k_in[k] >> shift) & (RADIX_SIZE - 1)]++;
+        size_t sum = 0;
+        for (size_t b = 0; b < RADIX_SIZE; b++) {
+            size_t c = count[b];
+            count[b] = sum;
+            sum += c;
+        }
+        for (size_t k = 0; k < n; k++) {
+            size_t dst = count[(k_in[k] >> shift) & (RADIX_SIZE - 1)]++;
+            k_out[dst] = k_in[k];
+            i_out[dst] = i_in[k];
+        }
+        uint64_t *tk = k_in; k_in = k_out; k_out = tk;
+        size_t *ti = i_in; i_in = i_out; i_out = ti;
+    }
+    /* results must end in g->key / g->order */
+    if (k_in != g->key) {
+        memcpy(g->key, k_in, n * sizeof *k_in);
+        memcpy(g->order, i_in, n * sizeof *i_in);
+    }
+}
+
+static size_t hash_slot(const neighbour_grid *g, uint64_t key)
+{
+    return (size_t)((key * UINT64_C(0x9E3779B97F4A7C15)) >> 17) & (g->hash_cap - 1);
+}
+
+static int build_hash(neighbour_grid *g)
+{
+    size_t cap = 16;
+    while (cap < 2 * g->ncells)
+        cap <<= 1;
+    if (cap > g->hash_cap) {
+        size_t *h = realloc(g->hash, cap * sizeof *h);
+        if (!h)
+            return SPH_ERR_NOMEM;
+        g->hash = h;
+        g->hash_cap = cap;
+    }
+    memset(g->hash, 0, g->hash_cap * sizeof *g->hash);
+    for (size_t c = 0; c < g->ncells; c++) {
+        uint64_t key = g->key[g->cell_start[c]];
+        size_t s = hash_slot(g, key);
+        while (g->hash[s])
+            s = (s + 1) & (g->hash_cap - 1);
+        g->hash[s] = c + 1;
+    }
+    return SPH_OK;
+}
+
+/* cell index of key, or (size_t)-1 when unoccupied */
+static size_t hash_find(const neighbour_grid *g, uint64_t key)
+{
+    size_t s = hash_slot(g, key);
+    while (g->hash[s]) {
+        size_t c = g->hash[s] - 1;
+        if (g->key[g->cell_start[c]] == key)
+            return c;
+        s = (s + 1) & (g->hash_cap - 1);
+    }
+    return (size_t)-1;
+}
+
+/* Offsets of the forward half stencil: the first non-zero of (dz, dy, dx)
+ * is positive, so each pair of adjacent cells is linked once. */
+static int half_stencil(int dim, int off[SPH_HALF_STENCIL_MAX][3])
+{
+    int n = 0;
+    int zr = dim > 2 ? 1 : 0, yr = dim > 1 ? 1 : 0;
+    for (int dz = -zr; dz <= zr; dz++)
+        for (int dy = -yr; dy <= yr; dy++)
+            for (int dx = -1; dx <= 1; dx++) {
+                int forward = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
+                if (!forward)
+                    continue;
+                off[n][0] = dx;
+                off[n][1] = dy;
+                off[n][2] = dz;
+                n++;
+            }
+    return n;
+}
+
+int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
+               double radius, char *err, size_t errlen)
+{
+    g->dim = dim;
+    g->n = n;
+    g->ncells = 0;
+    if (!(radius > 0) || !isfinite(radius)) {
+        snprintf(err, errlen, "neighbour grid: interaction radius %g must be finite and > 0",
+                 radius);
+        return SPH_ERR_DOMAIN;
+    }
+    int rc = grow_particles(g, n);
+    if (rc)
+        return rc;
+    if (n == 0) {
+        rc = grow_cells(g, 0);
+        if (rc)
+            return rc;
+        g->cell_start[0] = 0;
+        return SPH_OK;
+    }
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (int d = 0; d < dim; d++) {
+        lo[d] = hi[d] = x[d][0];
+        for (size_t i = 0; i < n; i++) {
+            double v = x[d][i];
+            if (!isfinite(v)) {
+                snprintf(err, errlen, "neighbour grid: particle position %zu is not finite", i);
+                return SPH_ERR_DOMAIN;
+            }
+            if (v < lo[d]) lo[d] = v;
+            if (v > hi[d]) hi[d] = v;
+        }
+    }
+    g->cell_size = radius;
+    double total = 1.0;
+    for (int d = 0; d < 3; d++) {
+        g->origin[d] = lo[d];
+        double cells = d < dim ? floor((hi[d] - lo[d]) / radius) + 1.0 : 1.0;
+        total *= cells;
+        g->ncell[d] = (int64_t)cells;
+    }
+    /* keys must fit in 63 bits; a cloud this sparse means particles flew off */
+    if (!(total < 4.0e18)) {
+        snprintf(err, errlen,
+                 "neighbour grid: particles spread over %.3g cells of size %g (extent "
+                 "%g x %g x %g): the state has blown apart",
+                 total, radius, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+        return SPH_ERR_DOMAIN;
+    }
+    uint64_t max_key = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint64_t key = 0;
+        for (int d = dim - 1; d >= 0; d--) {
+            int64_t c = (int64_t)((x[d][i] - lo[d]) / radius);
+            if (c >= g->ncell[d]) /* rounding at the upper edge */
+                c = g->ncell[d] - 1;
+            key = key * (uint64_t)g->ncell[d] + (uint64_t)c;
+        }
+        g->key[i] = key;
+        g->order[i] = i;
+        if (key > max_key)
+            max_key = key;
+    }
+    radix_sort(g, n, max_key);
+
+    size_t ncells = 1;
+    for (size_t k = 1; k < n; k++)
+        ncells += g->key[k] != g->key[k - 1];
+    rc = grow_cells(g, ncells);
+    if (rc)
+        return rc;
+    size_t c = 0;
+    g->cell_start[0] = 0;
+    for (size_t k = 1; k < n; k++)
+        if (g->key[k] != g->key[k - 1])
+            g->cell_start[++c] = k;
+    g->cell_start[ncells] = n;
+    g->ncells = ncells;
+
+    rc = build_hash(g);
+    if (rc)
+        return rc;
+    int off[SPH_HALF_STENCIL_MAX][3];
+    int nst = half_stencil(dim, off);
+    for (c = 0; c < ncells; c++) {
+        uint64_t key = g->key[g->cell_start[c]];
+        int64_t cc[3] = {0, 0, 0};
+        uint64_t rest = key;
+        for (int d = 0; d < dim; d++) {
+            cc[d] = (int64_t)(rest % (uint64_t)g->ncell[d]);
+            rest /= (uint64_t)g->ncell[d];
+        }
+        int nn = 0;
+        for (int s = 0; s < nst; s++) {
+            uint64_t nkey = 0;
+            int inside = 1;
+            for (int d = dim - 1; d >= 0; d--) {
+                int64_t q = cc[d] + off[s][d];
+                if (q < 0 || q >= g->ncell[d]) {
+                    inside = 0;
+                    break;
+                }
+                nkey = nkey * (uint64_t)g->ncell[d] + (uint64_t)q;
+            }
+            if (!inside)
+                continue;
+            size_t nc = hash_find(g, nkey);
+            if (nc != (size_t)-1)
+                g->cell_nbr[c * SPH_HALF_STENCIL_MAX + (size_t)nn++] = nc;
+        }
+        g->cell_nnbr[c] = nn;
+    }
+    return SPH_OK;
+}
+
+void grid_owned_order(const neighbour_grid *g, size_t n_owned, size_t *perm)
+{
+    size_t k = 0;
+    for (size_t a = 0; a < g->n; a++)
+        if (g->order[a] < n_owned)
+            perm[k++] = g->order[a];
+}

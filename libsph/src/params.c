@@ -1,0 +1,389 @@
+/*
+ * params.c - numeric parameters and choice options by key, validated against
+ * one table (ARCHITECTURE convention 8, after zstd's setParameter/getBounds).
+ * The keys are the TOML and Python keywords too (CASES.md, "Keys").
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+#include "sim.h"
+#include "eos/eos_registry.h"
+
+typedef struct param_row {
+    const char *key;
+    size_t offset;          /* into sim_params */
+    double lo, hi;
+    int lo_open, hi_open;   /* exclusive bounds */
+    int integer;
+    int frozen_after_init;  /* changing it would invalidate the set-up */
+    double def;
+    const char *description;
+} param_row;
+
+#define OFF(field) offsetof(sim_params, field)
+#define INF HUGE_VAL
+
+static const param_row param_table[] = {
+    {"h", OFF(h), 0, INF, 1, 1, 0, 1, NAN, "smoothing length of the short-range pass (required)"},
+    {"H", OFF(H), 0, INF, 0, 1, 0, 1, 0, "smoothing length of the cohesive pass; 0 = 2 h"},
+    {"dt", OFF(dt), 0, INF, 0, 1, 0, 0, 0, "fixed time step; 0 = adaptive"},
+    {"cfl", OFF(cfl), 0, 10, 1, 0, 0, 0, 0.25, "adaptive step: C h / max(c + |u|)"},
+    {"c_visc", OFF(c_visc), 0, 10, 1, 0, 0, 0, 0.125, "adaptive step: C rho h^2 / eta"},
+    {"c_cond", OFF(c_cond), 0, 10, 1, 0, 0, 0, 0.125, "adaptive step: C rho c_v h^2 / kappa"},
+    {"c_force", OFF(c_force), 0, 10, 1, 0, 0, 0, 0.25, "adaptive step: C sqrt(h / |a|max)"},
+    {"dt_min", OFF(dt_min), 0, INF, 0, 1, 0, 0, 1e-12, "adaptive steps below this stop the run (collapse)"},
+    {"eta", OFF(eta), 0, INF, 0, 1, 0, 0, 0, "shear viscosity"},
+    {"zeta", OFF(zeta), 0, INF, 0, 1, 0, 0, 0, "bulk viscosity"},
+    {"kappa", OFF(kappa), 0, INF, 0, 1, 0, 0, 0, "thermal conductivity"},
+    {"g_x", OFF(g[0]), -INF, INF, 1, 1, 0, 0, 0, "body force per unit mass, x"},
+    {"g_y", OFF(g[1]), -INF, INF, 1, 1, 0, 0, 0, "body force per unit mass, y"},
+    {"g_z", OFF(g[2]), -INF, INF, 1, 1, 0, 0, 0, "body force per unit mass, z"},
+    {"box_min_x", OFF(box_min[0]), -INF, INF, 1, 1, 0, 1, NAN, "periodic box lower bound, x"},
+    {"box_min_y", OFF(box_min[1]), -INF, INF, 1, 1, 0, 1, NAN, "periodic box lower bound, y"},
+    {"box_min_z", OFF(box_min[2]), -INF, INF, 1, 1, 0, 1, NAN, "periodic box lower bound, z"},
+    {"box_max_x", OFF(box_max[0]), -INF, INF, 1, 1, 0, 1, NAN, "periodic box upper bound, x"},
+    {"box_max_y", OFF(box_max[1]), -INF, INF, 1, 1, 0, 1, NAN, "periodic box upper bound, y"},
+    {"box_max_z", OFF(box_max[2]), -INF, INF, 1, 1, 0, 1, NAN, "periodic box upper bound, z"},
+    {"thermostat_T", OFF(thermostat_T), 0, INF, 1, 1, 0, 0, NAN, "thermostat target temperature"},
+    {"thermostat_every", OFF(thermostat_every), 1, 1e15, 0, 0, 1, 0, 1, "thermostat period in steps"},
+    {"thermostat_until", OFF(thermostat_until), 0, INF, 0, 0, 0, 0, INF, "thermostat acts while time < this"},
+    {"thermostat_tau", OFF(thermostat_tau), 0, INF, 0, 1, 0, 0, 0, "scaling relaxation time; 0 = rescale at once"},
+    {"artificial_stress", OFF(artificial_stress), 0, 10, 0, 0, 0, 0, 0, "Monaghan artificial stress epsilon; 0 = off"},
+    {"artificial_stress_n", OFF(artificial_stress_n), 1, 16, 0, 0, 0, 0, 4, "artificial stress exponent n"},
+    {"artificial_stress_dx", OFF(artificial_stress_dx), 0, INF, 0, 1, 0, 1, 0, "artificial stress spacing; 0 = (m/rho)^(1/d) at init"},
+    {"heat_eps", OFF(heat_eps), 0, 1, 1, 0, 0, 0, 0.01, "single-step heat flux: r^2 + heat_eps h^2"},
+    {"resort_every", OFF(resort_every), 1, 1e9, 0, 0, 1, 0, 16, "steps between re-sorts of particles by cell"},
+};
+#define NPARAM (sizeof param_table / sizeof param_table[0])
+
+static double *param_slot(sph_sim *sim, const param_row *r)
+{
+    return (double *)((char *)&sim->par + r->offset);
+}
+
+void params_set_defaults(sph_sim *sim)
+{
+    for (size_t k = 0; k < NPARAM; k++)
+        *param_slot(sim, &param_table[k]) = param_table[k].def;
+    memset(&sim->opt, 0, sizeof sim->opt);
+}
+
+static const param_row *param_find(const char *key)
+{
+    for (size_t k = 0; k < NPARAM; k++)
+        if (strcmp(param_table[k].key, key) == 0)
+            return &param_table[k];
+    return NULL;
+}
+
+static void fmt_bound(char *buf, size_t len, double v)
+{
+    if (isinf(v))
+        snprintf(buf, len, "%sinf", v < 0 ? "-" : "");
+    else
+        snprintf(buf, len, "%g", v);
+}
+
+static int in_range(double v, double lo, double hi, int lo_open, int hi_open)
+{
+    if (isnan(v))
+        return 0;
+    if (lo_open ? !(v > lo) : !(v >= lo))
+        return 0;
+    if (hi_open ? !(v < hi) : !(v <= hi))
+        return 0;
+    return 1;
+}
+
+static int range_error(sph_sim *sim, const char *key, double v, double lo,
+                       double hi, int lo_open, int hi_open, int integer)
+{
+    char a[32], b[32];
+    fmt_bound(a, sizeof a, lo);
+    fmt_bound(b, sizeof b, hi);
+    return sim_fail(sim, SPH_ERR_RANGE, "parameter '%s' must be %sin %c%s, %s%c, got %g", key,
+                    integer ? "an integer " : "", lo_open ? '(' : '[', a, b,
+                    hi_open ? ')' : ']', v);
+}
+
+/* All keys, for "valid keys are ..." messages. */
+static void key_list(const sph_sim *sim, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (size_t k = 0;; k++) {
+        const char *key = sph_param_key(sim, k);
+        if (!key)
+            break;
+        if (k)
+            strncat(buf, ", ", len - strlen(buf) - 1);
+        strncat(buf, key, len - strlen(buf) - 1);
+    }
+}
+
+SPH_API int sph_set_param(sph_sim *sim, const char *key, double value)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    if (!key)
+        return sim_fail(sim, SPH_ERR_NULL, "sph_set_param: key is NULL");
+    const param_row *r = param_find(key);
+    if (r) {
+        if (!in_range(value, r->lo, r->hi, r->lo_open, r->hi_open) ||
+            (r->integer && value != floor(value)))
+            return range_error(sim, key, value, r->lo, r->hi, r->lo_open, r->hi_open,
+                               r->integer);
+        if (sim->initialised && r->frozen_after_init)
+            return sim_fail(sim, SPH_ERR_STATE,
+                            "parameter '%s' is fixed once sph_init has run", key);
+        *param_slot(sim, r) = value;
+        sim_clear_error(sim);
+        return SPH_OK;
+    }
+    int ei = eos_param_index(sim->eos, key);
+    if (ei >= 0) {
+        double lo = sim->eos->param_min[ei], hi = sim->eos->param_max[ei];
+        if (!in_range(value, lo, hi, 0, 0))
+            return range_error(sim, key, value, lo, hi, 0, 0, 0);
+        if (sim->initialised)
+            return sim_fail(sim, SPH_ERR_STATE,
+                            "EOS parameter '%s' is fixed once sph_init has run", key);
+        sim->eos_params[ei] = value;
+        sim_clear_error(sim);
+        return SPH_OK;
+    }
+    char keys[1024];
+    key_list(sim, keys, sizeof keys);
+    return sim_fail(sim, SPH_ERR_UNKNOWN_KEY, "unknown parameter '%s'; valid keys: %s", key,
+                    keys);
+}
+
+SPH_API int sph_get_param(const sph_sim *sim, const char *key, double *value)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    sph_sim *s = (sph_sim *)sim; /* only the message changes */
+    if (!key || !value)
+        return sim_fail(s, SPH_ERR_NULL, "sph_get_param: key and value must not be NULL");
+    const param_row *r = param_find(key);
+    if (r) {
+        *value = *param_slot(s, r);
+        return SPH_OK;
+    }
+    int ei = eos_param_index(sim->eos, key);
+    if (ei >= 0) {
+        *value = sim->eos_params[ei];
+        return SPH_OK;
+    }
+    char keys[1024];
+    key_list(sim, keys, sizeof keys);
+    return sim_fail(s, SPH_ERR_UNKNOWN_KEY, "unknown parameter '%s'; valid keys: %s", key,
+                    keys);
+}
+
+SPH_API const char *sph_param_key(const sph_sim *sim, size_t index)
+{
+    if (index < NPARAM)
+        return param_table[index].key;
+    index -= NPARAM;
+    if (sim && sim->eos && index < (size_t)sim->eos->nparams)
+        return sim->eos->param_names[index];
+    return NULL;
+}
+
+SPH_API int sph_param_info(const sph_sim *sim, const char *key, double *lo,
+                           double *hi, double *def, const char **description)
+{
+    if (!key)
+        return SPH_ERR_NULL;
+    const param_row *r = param_find(key);
+    if (r) {
+        if (lo) *lo = r->lo;
+        if (hi) *hi = r->hi;
+        if (def) *def = r->def;
+        if (description) *description = r->description;
+        return SPH_OK;
+    }
+    int ei = sim ? eos_param_index(sim->eos, key) : -1;
+    if (ei < 0)
+        return SPH_ERR_UNKNOWN_KEY;
+    if (lo) *lo = sim->eos->param_min[ei];
+    if (hi) *hi = sim->eos->param_max[ei];
+    if (def) *def = sim->eos->param_defaults[ei];
+    if (description) *description = "equation-of-state parameter";
+    return SPH_OK;
+}
+
+/* ---- options ------------------------------------------------------------ */
+
+typedef struct option_row {
+    const char *key;
+    size_t offset;                /* into sim_options (int), or SIZE_MAX */
+    const char *const *choices;   /* NULL-terminated; NULL: custom parser */
+    int frozen_after_init;
+} option_row;
+
+static const char *const density_choices[] = {"continuity", "summation", "normalized", NULL};
+static const char *const heat_choices[] = {"single_step", "two_step", "none", NULL};
+static const char *const integrator_choices[] = {"leapfrog", "midpoint", NULL};
+static const char *const thermostat_choices[] = {"none", "scaling", "absolute", NULL};
+static const char *const tdens_choices[] = {"short", "long", NULL};
+
+#define OOFF(field) offsetof(sim_options, field)
+static const option_row option_table[] = {
+    {"density", OOFF(density), density_choices, 0},
+    {"heat_flux", OOFF(heat_flux), heat_choices, 0},
+    {"integrator", OOFF(integrator), integrator_choices, 0},
+    {"thermostat", OOFF(thermostat), thermostat_choices, 0},
+    {"temperature_density", OOFF(temperature_density), tdens_choices, 1},
+    {"periodic", (size_t)-1, NULL, 1},
+};
+#define NOPTION (sizeof option_table / sizeof option_table[0])
+
+SPH_API const char *sph_option_key(size_t index)
+{
+    return index < NOPTION ? option_table[index].key : NULL;
+}
+
+static const option_row *option_find(const char *key)
+{
+    for (size_t k = 0; k < NOPTION; k++)
+        if (strcmp(option_table[k].key, key) == 0)
+            return &option_table[k];
+    return NULL;
+}
+
+static void choices_list(const char *const *c, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (size_t k = 0; c[k]; k++) {
+        if (k)
+            strncat(buf, ", ", len - strlen(buf) - 1);
+        strncat(buf, c[k], len - strlen(buf) - 1);
+    }
+}
+
+/* "none" or a set of distinct axis letters below dim, e.g. "xz". */
+static int parse_periodic(sph_sim *sim, const char *value, unsigned *mask)
+{
+    *mask = 0;
+    if (strcmp(value, "none") == 0 || value[0] == '\0')
+        return SPH_OK;
+    const char *axes = "xyz";
+    for (const char *c = value; *c; c++) {
+        const char *pos = strchr(axes, *c);
+        int d = pos ? (int)(pos - axes) : -1;
+        if (d < 0 || d >= sim->dim || (*mask & (1u << d)))
+            return sim_fail(sim, SPH_ERR_OPTION,
+                            "option 'periodic' must be 'none' or distinct axis letters of "
+                            "'%.*s' (dim = %d), got '%s'",
+                            sim->dim, axes, sim->dim, value);
+        *mask |= 1u << d;
+    }
+    return SPH_OK;
+}
+
+SPH_API int sph_set_option(sph_sim *sim, const char *key, const char *value)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    if (!key || !value)
+        return sim_fail(sim, SPH_ERR_NULL, "sph_set_option: key and value must not be NULL");
+    const option_row *r = option_find(key);
+    if (!r) {
+        char keys[256] = "";
+        for (size_t k = 0; k < NOPTION; k++) {
+            if (k)
+                strcat(keys, ", ");
+            strcat(keys, option_table[k].key);
+        }
+        return sim_fail(sim, SPH_ERR_UNKNOWN_KEY, "unknown option '%s'; valid options: %s", key,
+                        keys);
+    }
+    if (sim->initialised && r->frozen_after_init)
+        return sim_fail(sim, SPH_ERR_STATE, "option '%s' is fixed once sph_init has run", key);
+    if (!r->choices) {
+        unsigned mask;
+        rc = parse_periodic(sim, value, &mask);
+        if (rc)
+            return rc;
+        sim->opt.periodic = mask;
+        sim_clear_error(sim);
+        return SPH_OK;
+    }
+    for (int k = 0; r->choices[k]; k++)
+        if (strcmp(r->choices[k], value) == 0) {
+            *(int *)((char *)&sim->opt + r->offset) = k;
+            sim_clear_error(sim);
+            return SPH_OK;
+        }
+    char list[256];
+    choices_list(r->choices, list, sizeof list);
+    return sim_fail(sim, SPH_ERR_OPTION, "option '%s' must be one of %s, got '%s'", key, list,
+                    value);
+}
+
+SPH_API int sph_get_option(const sph_sim *sim, const char *key, char *buf, size_t len)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    sph_sim *s = (sph_sim *)sim;
+    if (!key || !buf)
+        return sim_fail(s, SPH_ERR_NULL, "sph_get_option: key and buf must not be NULL");
+    const option_row *r = option_find(key);
+    if (!r)
+        return sim_fail(s, SPH_ERR_UNKNOWN_KEY, "unknown option '%s'", key);
+    char val[8] = "";
+    const char *text = val;
+    if (!r->choices) {
+        size_t k = 0;
+        for (int d = 0; d < 3; d++)
+            if (sim->opt.periodic & (1u << d))
+                val[k++] = "xyz"[d];
+        val[k] = '\0';
+        if (k == 0)
+            text = "none";
+    } else {
+        text = r->choices[*(const int *)((const char *)&sim->opt + r->offset)];
+    }
+    if (strlen(text) + 1 > len)
+        return sim_fail(s, SPH_ERR_SIZE, "sph_get_option: buffer of %zu too small for '%s'",
+                        len, text);
+    strcpy(buf, text);
+    return SPH_OK;
+}
+
+/* ---- whole-set validation before init ----------------------------------- */
+
+int params_finalise(sph_sim *sim)
+{
+    sim_params *p = &sim->par;
+    if (isnan(p->h))
+        return sim_fail(sim, SPH_ERR_RANGE, "parameter 'h' must be set (> 0) before sph_init");
+    if (p->H == 0.0)
+        p->H = 2.0 * p->h;
+    if (sim->opt.thermostat != THERMOSTAT_NONE && isnan(p->thermostat_T))
+        return sim_fail(sim, SPH_ERR_RANGE,
+                        "parameter 'thermostat_T' must be set (> 0) when option 'thermostat' "
+                        "is not 'none'");
+    double support = sim->kernel->support * fmax(p->h, sim->eos->cohesive ? p->H : p->h);
+    for (int d = 0; d < sim->dim; d++) {
+        if (!(sim->opt.periodic & (1u << d)))
+            continue;
+        const char ax = "xyz"[d];
+        if (isnan(p->box_min[d]) || isnan(p->box_max[d]))
+            return sim_fail(sim, SPH_ERR_RANGE,
+                            "periodic along %c needs box_min_%c and box_max_%c", ax, ax, ax);
+        double L = p->box_max[d] - p->box_min[d];
+        if (!(L > support))
+            return sim_fail(sim, SPH_ERR_DOMAIN,
+                            "periodic box length along %c is %g; it must exceed the "
+                            "interaction radius %g (kernel support x max(h, H))",
+                            ax, L, support);
+    }
+    return SPH_OK;
+}

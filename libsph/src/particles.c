@@ -1,0 +1,260 @@
+/*
+ * particles.c - structure-of-arrays particle storage: growth, the locality
+ * re-sort (a permutation of owned particles), the last-good-state backup and
+ * sph_add_particles.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sim.h"
+
+/* Every double array of particle_arrays, for growth and freeing. */
+static int double_arrays(particle_arrays *pa, double **out[], int max)
+{
+    int n = 0;
+    for (int d = 0; d < 3; d++) {
+        out[n++] = &pa->x[d];
+        out[n++] = &pa->v[d];
+        out[n++] = &pa->a[d];
+        out[n++] = &pa->q[d];
+    }
+    double **scalars[] = {&pa->m, &pa->rho, &pa->rhoH, &pa->drho, &pa->e, &pa->de,
+                          &pa->T, &pa->p, &pa->pc, &pa->cs, &pa->wsum, &pa->nnb, &pa->R};
+    for (size_t k = 0; k < sizeof scalars / sizeof scalars[0]; k++)
+        out[n++] = scalars[k];
+    for (int k = 0; k < 9; k++)
+        out[n++] = &pa->S[k];
+    (void)max;
+    return n;
+}
+
+#define MAX_ARRAYS 40
+
+int particles_reserve(sph_sim *sim, size_t cap)
+{
+    particle_arrays *pa = &sim->pa;
+    if (cap <= pa->cap)
+        return SPH_OK;
+    if (cap > ((size_t)-1) / (16 * sizeof(double)))
+        return sim_fail(sim, SPH_ERR_NOMEM, "cannot hold %zu particles", cap);
+    double **arr[MAX_ARRAYS];
+    int na = double_arrays(pa, arr, MAX_ARRAYS);
+    for (int k = 0; k < na; k++) {
+        double *p = realloc(*arr[k], cap * sizeof(double));
+        if (!p)
+            return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
+        /* zero the new tail so no field is ever read uninitialised */
+        memset(p + pa->cap, 0, (cap - pa->cap) * sizeof(double));
+        *arr[k] = p;
+    }
+    int64_t *id = realloc(pa->id, cap * sizeof *id);
+    if (!id)
+        return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
+    memset(id + pa->cap, 0, (cap - pa->cap) * sizeof *id);
+    pa->id = id;
+    pa->cap = cap;
+    return SPH_OK;
+}
+
+void particles_free(particle_arrays *pa)
+{
+    double **arr[MAX_ARRAYS];
+    int na = double_arrays(pa, arr, MAX_ARRAYS);
+    for (int k = 0; k < na; k++)
+        free(*arr[k]);
+    free(pa->id);
+    memset(pa, 0, sizeof *pa);
+}
+
+/* ---- last good state ---------------------------------------------------- */
+
+static int backup_arrays(state_backup *b, double **out[])
+{
+    int n = 0;
+    for (int d = 0; d < 3; d++) {
+        out[n++] = &b->x[d];
+        out[n++] = &b->v[d];
+        out[n++] = &b->a[d];
+    }
+    out[n++] = &b->rho;
+    out[n++] = &b->drho;
+    out[n++] = &b->e;
+    out[n++] = &b->de;
+    out[n++] = &b->rhoH;
+    return n;
+}
+
+static int backup_reserve(sph_sim *sim, size_t cap)
+{
+    state_backup *b = &sim->backup;
+    if (cap <= b->cap)
+        return SPH_OK;
+    double **arr[16];
+    int na = backup_arrays(b, arr);
+    for (int k = 0; k < na; k++) {
+        double *p = realloc(*arr[k], cap * sizeof(double));
+        if (!p)
+            return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for the state backup");
+        *arr[k] = p;
+    }
+    int64_t *id = realloc(b->id, cap * sizeof *id);
+    if (!id)
+        return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for the state backup");
+    b->id = id;
+    b->cap = cap;
+    return SPH_OK;
+}
+
+void backup_free(state_backup *b)
+{
+    double **arr[16];
+    int na = backup_arrays(b, arr);
+    for (int k = 0; k < na; k++)
+        free(*arr[k]);
+    free(b->id);
+    memset(b, 0, sizeof *b);
+}
+
+/* The state an integrator step starts from: the backup pairs with the live
+ * arrays one to one (same order as backup_arrays). */
+static int state_arrays(particle_arrays *pa, double *out[])
+{
+    int n = 0;
+    for (int d = 0; d < 3; d++) {
+        out[n++] = pa->x[d];
+        out[n++] = pa->v[d];
+        out[n++] = pa->a[d];
+    }
+    out[n++] = pa->rho;
+    out[n++] = pa->drho;
+    out[n++] = pa->e;
+    out[n++] = pa->de;
+    out[n++] = pa->rhoH;
+    return n;
+}
+
+int backup_save(sph_sim *sim)
+{
+    size_t n = sim->n_owned;
+    int rc = backup_reserve(sim, n > 0 ? n : 1);
+    if (rc)
+        return rc;
+    double **dst[16];
+    double *src[16];
+    int na = backup_arrays(&sim->backup, dst);
+    state_arrays(&sim->pa, src);
+    for (int k = 0; k < na; k++)
+        memcpy(*dst[k], src[k], n * sizeof(double));
+    memcpy(sim->backup.id, sim->pa.id, n * sizeof(int64_t));
+    sim->backup.time = sim->time;
+    sim->backup.dt = sim->dt;
+    sim->backup.step = sim->step;
+    return SPH_OK;
+}
+
+void backup_restore(sph_sim *sim)
+{
+    size_t n = sim->n_owned;
+    double **src[16];
+    double *dst[16];
+    int na = backup_arrays(&sim->backup, src);
+    state_arrays(&sim->pa, dst);
+    for (int k = 0; k < na; k++)
+        memcpy(dst[k], *src[k], n * sizeof(double));
+    memcpy(sim->pa.id, sim->backup.id, n * sizeof(int64_t));
+    sim->time = sim->backup.time;
+    sim->dt = sim->backup.dt;
+    sim->step = sim->backup.step;
+}
+
+/* ---- locality re-sort --------------------------------------------------- */
+
+int particles_permute(sph_sim *sim, const size_t *perm)
+{
+    size_t n = sim->n_owned;
+    int rc = backup_reserve(sim, n > 0 ? n : 1);
+    if (rc)
+        return rc;
+    double *scratch = sim->backup.rho; /* any n-double scratch array */
+    double **arr[MAX_ARRAYS];
+    int na = double_arrays(&sim->pa, arr, MAX_ARRAYS);
+    for (int k = 0; k < na; k++) {
+        double *a = *arr[k];
+        for (size_t i = 0; i < n; i++)
+            scratch[i] = a[perm[i]];
+        memcpy(a, scratch, n * sizeof(double));
+    }
+    int64_t *ids = sim->backup.id;
+    for (size_t i = 0; i < n; i++)
+        ids[i] = sim->pa.id[perm[i]];
+    memcpy(sim->pa.id, ids, n * sizeof(int64_t));
+    return SPH_OK;
+}
+
+/* ---- input -------------------------------------------------------------- */
+
+static int check_finite(sph_sim *sim, const char *what, const double *v, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (!isfinite(v[k]))
+            return sim_fail(sim, SPH_ERR_PARTICLES, "%s value %zu is %g (must be finite)", what,
+                            k, v[k]);
+    return SPH_OK;
+}
+
+static int check_positive(sph_sim *sim, const char *what, const double *v, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (!(v[k] > 0.0) || !isfinite(v[k]))
+            return sim_fail(sim, SPH_ERR_PARTICLES, "%s of particle %zu is %g (must be > 0 and finite)",
+                            what, k, v[k]);
+    return SPH_OK;
+}
+
+SPH_API int sph_add_particles(sph_sim *sim, size_t n, const double *pos,
+                              const double *vel, const double *mass,
+                              const double *temperature)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    if (sim->initialised)
+        return sim_fail(sim, SPH_ERR_STATE, "sph_add_particles: not allowed after sph_init");
+    if (n == 0)
+        return SPH_OK;
+    if (!pos || !mass || !temperature)
+        return sim_fail(sim, SPH_ERR_NULL,
+                        "sph_add_particles: pos, mass and temperature must not be NULL");
+    const size_t dim = (size_t)sim->dim;
+    if (n > ((size_t)1 << 40))
+        return sim_fail(sim, SPH_ERR_PARTICLES, "sph_add_particles: n = %zu exceeds 2^40", n);
+    if ((rc = check_finite(sim, "position", pos, n * dim)) ||
+        (vel && (rc = check_finite(sim, "velocity", vel, n * dim))) ||
+        (rc = check_positive(sim, "mass", mass, n)) ||
+        (rc = check_positive(sim, "temperature", temperature, n)))
+        return rc;
+    size_t first = sim->n_owned;
+    rc = particles_reserve(sim, first + n);
+    if (rc)
+        return rc;
+    particle_arrays *pa = &sim->pa;
+    for (size_t k = 0; k < n; k++) {
+        size_t i = first + k;
+        for (size_t d = 0; d < 3; d++) {
+            pa->x[d][i] = d < dim ? pos[k * dim + d] : 0.0;
+            pa->v[d][i] = (d < dim && vel) ? vel[k * dim + d] : 0.0;
+        }
+        pa->m[i] = mass[k];
+        pa->T[i] = temperature[k];
+        pa->rho[i] = 0.0; /* 0: computed by summation at sph_init */
+        pa->id[i] = (int64_t)i;
+    }
+    sim->n_owned = sim->n_total = first + n;
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API size_t sph_count(const sph_sim *sim)
+{
+    return sim ? sim->n_owned : 0;
+}

@@ -1,0 +1,387 @@
+/*
+ * rates.c - the pair passes that give every rate of change (METHOD.md 2-5).
+ *
+ *   pass 1 (density):   rhoH = sum m W(H) (cohesive EOS), summation density
+ *                       if selected, neighbour counts, closest pair
+ *   EOS:                T, p (short range), p_coh, sound speed
+ *   pass 2 (gradients): continuity drho/dt, velocity gradient -> stress,
+ *                       two-step heat flux vector
+ *   pass 3 (forces):    du/dt and de/dt from the short (h) and long (H)
+ *                       sums, heat conduction, artificial stress
+ *
+ * Every pair is visited once per pass and applied to both particles with
+ * opposite signs, so total momentum and energy are conserved to round-off.
+ * Notation: g = grad_a W_ab = W'(r) r_ab / r, u_ab = u_a - u_b.
+ */
+#include <math.h>
+#include <string.h>
+#include "sim.h"
+
+typedef struct pass_ctx {
+    int dim;
+    size_t no;                    /* owned particles: i < no gets rates */
+    const kernel_sampled *wh, *wH;
+    double r2h, r2H, r2max;
+    particle_arrays *pa;
+    int cohesive, summation, normalized, continuity, two_step, single_step;
+    double kappa, heat_eps_h2;
+    double as_eps, as_n, as_inv_wdx;
+    double min_r2;
+    size_t min_i, min_j;
+} pass_ctx;
+
+static void ctx_init(pass_ctx *c, sph_sim *sim)
+{
+    memset(c, 0, sizeof *c);
+    c->dim = sim->dim;
+    c->no = sim->n_owned;
+    c->wh = &sim->wh;
+    c->wH = &sim->wH;
+    c->r2h = sim->wh.radius2;
+    c->cohesive = sim->eos->cohesive != NULL;
+    c->r2H = c->cohesive ? sim->wH.radius2 : 0.0;
+    c->r2max = fmax(c->r2h, c->r2H);
+    c->pa = &sim->pa;
+    c->summation = sim->opt.density != DENSITY_CONTINUITY;
+    c->normalized = sim->opt.density == DENSITY_NORMALIZED;
+    c->continuity = sim->opt.density == DENSITY_CONTINUITY;
+    c->kappa = sim->par.kappa;
+    c->two_step = sim->opt.heat_flux == HEAT_TWO_STEP && c->kappa > 0;
+    c->single_step = sim->opt.heat_flux == HEAT_SINGLE_STEP && c->kappa > 0;
+    c->heat_eps_h2 = sim->par.heat_eps * sim->par.h * sim->par.h;
+    c->as_eps = sim->par.artificial_stress;
+    c->as_n = sim->par.artificial_stress_n;
+    c->as_inv_wdx = sim->as_wdx > 0 ? 1.0 / sim->as_wdx : 0.0;
+    c->min_r2 = HUGE_VAL;
+    c->min_i = c->min_j = 0;
+}
+
+static inline double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3])
+{
+    double r2 = 0.0;
+    for (int d = 0; d < c->dim; d++) {
+        dx[d] = c->pa->x[d][i] - c->pa->x[d][j];
+        r2 += dx[d] * dx[d];
+    }
+    return r2;
+}
+
+/* ---- pass 1: densities --------------------------------------------------- */
+
+static inline void density_pair(pass_ctx *c, size_t i, size_t j)
+{
+    double dx[3];
+    double r2 = pair_r2(c, i, j, dx);
+    if (r2 >= c->r2max)
+        return;
+    if (r2 < c->min_r2) {
+        c->min_r2 = r2;
+        c->min_i = i;
+        c->min_j = j;
+    }
+    particle_arrays *pa = c->pa;
+    const int ai = i < c->no, aj = j < c->no;
+    double r = sqrt(r2);
+    if (c->cohesive && r2 < c->r2H) {
+        double w = kernel_sampled_w(c->wH, r);
+        if (ai) pa->rhoH[i] += pa->m[j] * w;
+        if (aj) pa->rhoH[j] += pa->m[i] * w;
+    }
+    if (r2 < c->r2h) {
+        if (ai) pa->nnb[i] += 1.0;
+        if (aj) pa->nnb[j] += 1.0;
+        if (c->summation) {
+            double w = kernel_sampled_w(c->wh, r);
+            /* numerator in drho (unused by summation), denominator in wsum */
+            if (ai) pa->drho[i] += pa->m[j] * w;
+            if (aj) pa->drho[j] += pa->m[i] * w;
+            if (c->normalized) {
+                if (ai) pa->wsum[i] += pa->m[j] / pa->rho[j] * w;
+                if (aj) pa->wsum[j] += pa->m[i] / pa->rho[i] * w;
+            }
+        }
+    }
+}
+
+/* force_summation: compute rho by summation whatever the option (init). */
+static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
+{
+    particle_arrays *pa = &sim->pa;
+    size_t no = sim->n_owned;
+    int saved_sum = c->summation, saved_norm = c->normalized;
+    if (force_summation) {
+        c->summation = 1;
+        c->normalized = 0;
+    }
+    double w0h = kernel_sampled_w(&sim->wh, 0.0), w0H = kernel_sampled_w(&sim->wH, 0.0);
+    for (size_t i = 0; i < no; i++) {
+        pa->rhoH[i] = c->cohesive ? pa->m[i] * w0H : 0.0;
+        pa->nnb[i] = 0.0;
+        if (c->summation) {
+            pa->drho[i] = pa->m[i] * w0h;
+            if (c->normalized)
+                pa->wsum[i] = pa->m[i] / pa->rho[i] * w0h;
+        }
+    }
+    GRID_FOR_EACH_PAIR(&sim->grid, no, density_pair, c);
+    if (c->summation) {
+        for (size_t i = 0; i < no; i++) {
+            pa->rho[i] = c->normalized ? pa->drho[i] / pa->wsum[i] : pa->drho[i];
+            pa->drho[i] = 0.0;
+        }
+    }
+    sim->min_pair_distance = sqrt(c->min_r2);
+    if (isfinite(c->min_r2)) {
+        sim->min_pair_id[0] = pa->id[c->min_i];
+        sim->min_pair_id[1] = pa->id[c->min_j];
+    }
+    c->summation = saved_sum;
+    c->normalized = saved_norm;
+}
+
+/* ---- pass 2: velocity gradient, continuity, two-step heat flux ---------- */
+
+static inline void gradient_pair(pass_ctx *c, size_t i, size_t j)
+{
+    double dx[3];
+    double r2 = pair_r2(c, i, j, dx);
+    if (r2 >= c->r2h || r2 == 0.0)
+        return;
+    particle_arrays *pa = c->pa;
+    const int ai = i < c->no, aj = j < c->no, dim = c->dim;
+    double r = sqrt(r2), w, dw;
+    kernel_sampled_eval(c->wh, r, &w, &dw);
+    double f = dw / r, g[3], du[3], udotg = 0.0;
+    for (int d = 0; d < dim; d++) {
+        g[d] = f * dx[d];
+        du[d] = pa->v[d][i] - pa->v[d][j];
+        udotg += du[d] * g[d];
+    }
+    if (c->continuity) {
+        if (ai) pa->drho[i] += pa->m[j] * udotg;
+        if (aj) pa->drho[j] += pa->m[i] * udotg;
+    }
+    /* (grad u)_a^{kl} += (m_b/rho_b) (u_b - u_a)^k g_l, the same form for b */
+    double vi = pa->m[j] / pa->rho[j], vj = pa->m[i] / pa->rho[i];
+    for (int k = 0; k < dim; k++)
+        for (int l = 0; l < dim; l++) {
+            double t = -du[k] * g[l];
+            if (ai) pa->S[k * dim + l][i] += vi * t;
+            if (aj) pa->S[k * dim + l][j] += vj * t;
+        }
+    if (c->two_step) {
+        /* q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g ; q_b has the same form */
+        double dT = pa->T[j] - pa->T[i];
+        for (int d = 0; d < dim; d++) {
+            if (ai) pa->q[d][i] -= c->kappa * vi * dT * g[d];
+            if (aj) pa->q[d][j] -= c->kappa * vj * dT * g[d];
+        }
+    }
+}
+
+/* From the velocity gradient G (held in S) to S/rho^2 with
+ * S = -p I + eta (G + G^T) + (zeta - 2 eta/d) tr(G) I; q to q/rho^2. */
+static void finish_stress(sph_sim *sim, const pass_ctx *c)
+{
+    particle_arrays *pa = &sim->pa;
+    const int dim = sim->dim;
+    const double eta = sim->par.eta, zeta = sim->par.zeta;
+    for (size_t i = 0; i < sim->n_owned; i++) {
+        double G[9], tr = 0.0;
+        for (int k = 0; k < dim * dim; k++)
+            G[k] = pa->S[k][i];
+        for (int k = 0; k < dim; k++)
+            tr += G[k * dim + k];
+        double inv_r2 = 1.0 / (pa->rho[i] * pa->rho[i]);
+        for (int k = 0; k < dim; k++)
+            for (int l = 0; l < dim; l++) {
+                double s = eta * (G[k * dim + l] + G[l * dim + k]);
+                if (k == l)
+                    s += (zeta - 2.0 * eta / dim) * tr - pa->p[i];
+                pa->S[k * dim + l][i] = s * inv_r2;
+            }
+        if (c->two_step)
+            for (int d = 0; d < dim; d++)
+                pa->q[d][i] *= inv_r2;
+        if (c->as_eps > 0) {
+            double ptot = pa->p[i] + pa->pc[i];
+            pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
+        }
+    }
+}
+
+/* ---- pass 3: momentum and energy ----------------------------------------- */
+
+static inline void force_pair(pass_ctx *c, size_t i, size_t j)
+{
+    double dx[3];
+    double r2 = pair_r2(c, i, j, dx);
+    if (r2 >= c->r2max || r2 == 0.0)
+        return;
+    particle_arrays *pa = c->pa;
+    const int ai = i < c->no, aj = j < c->no, dim = c->dim;
+    const double mi = pa->m[i], mj = pa->m[j];
+    double r = sqrt(r2), du[3];
+    for (int d = 0; d < dim; d++)
+        du[d] = pa->v[d][i] - pa->v[d][j];
+    /* per unit partner mass: acc; the work terms of de are symmetric in a and
+     * b (de_b gets the same sign), the heat terms antisymmetric */
+    double acc[3] = {0, 0, 0}, work = 0.0, heat = 0.0;
+    if (r2 < c->r2h) {
+        double w, dw;
+        kernel_sampled_eval(c->wh, r, &w, &dw);
+        double f = dw / r, g[3], Tg[3];
+        for (int d = 0; d < dim; d++)
+            g[d] = f * dx[d];
+        for (int k = 0; k < dim; k++) {
+            double s = 0.0;
+            for (int l = 0; l < dim; l++)
+                s += (pa->S[k * dim + l][i] + pa->S[k * dim + l][j]) * g[l];
+            Tg[k] = s;
+        }
+        if (c->as_eps > 0) {
+            double fab = pow(w * c->as_inv_wdx, c->as_n);
+            double rr = (pa->R[i] + pa->R[j]) * fab;
+            for (int k = 0; k < dim; k++)
+                Tg[k] -= rr * g[k];
+        }
+        double tu = 0.0;
+        for (int k = 0; k < dim; k++) {
+            acc[k] += Tg[k];
+            tu += du[k] * Tg[k];
+        }
+        work -= 0.5 * tu;
+        if (c->single_step) {
+            /* Cleary & Monaghan: 4 k_a k_b/(k_a + k_b) = 2 kappa for uniform
+             * kappa; r_ab . g = f r^2 */
+            double hq = 2.0 * c->kappa * (pa->T[i] - pa->T[j]) * f * r2 /
+                        ((r2 + c->heat_eps_h2) * pa->rho[i] * pa->rho[j]);
+            heat += hq;
+        }
+        if (c->two_step) {
+            double qg = 0.0;
+            for (int d = 0; d < dim; d++)
+                qg += (pa->q[d][i] + pa->q[d][j]) * g[d];
+            heat -= qg;
+        }
+    }
+    if (c->cohesive && r2 < c->r2H) {
+        double w, dw;
+        kernel_sampled_eval(c->wH, r, &w, &dw);
+        double f = dw / r;
+        double C = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]) +
+                   pa->pc[j] / (pa->rhoH[j] * pa->rhoH[j]);
+        double ug = 0.0;
+        for (int d = 0; d < dim; d++) {
+            double gH = f * dx[d];
+            acc[d] -= C * gH;
+            ug += du[d] * gH;
+        }
+        work += 0.5 * C * ug;
+    }
+    /* a gets +m_b acc, b gets -m_a acc (grad_b W_ba = -g); the energy term is
+     * symmetric in a and b */
+    if (ai) {
+        for (int d = 0; d < dim; d++)
+            pa->a[d][i] += mj * acc[d];
+        pa->de[i] += mj * (work + heat);
+    }
+    if (aj) {
+        for (int d = 0; d < dim; d++)
+            pa->a[d][j] -= mi * acc[d];
+        pa->de[j] += mi * (work - heat);
+    }
+}
+
+/* ---- driver -------------------------------------------------------------- */
+
+static double interaction_radius(const sph_sim *sim)
+{
+    return sqrt(fmax(sim->wh.radius2, sim->eos->cohesive ? sim->wH.radius2 : 0.0));
+}
+
+/* Halos and the cell lists over owned + halo particles. */
+static int neighbours_update(sph_sim *sim)
+{
+    char err[256];
+    int rc = halos_build(sim);
+    if (rc)
+        return rc;
+    rc = grid_build(&sim->grid, sim->dim, sim->n_total, sim->pa.x, interaction_radius(sim),
+                    err, sizeof err);
+    if (rc == SPH_ERR_NOMEM)
+        return sim_fail(sim, rc, "step %ld: out of memory for the neighbour grid", sim->step);
+    if (rc)
+        return sim_fail(sim, rc, "step %ld: %s", sim->step, err);
+    return SPH_OK;
+}
+
+int rates_resort(sph_sim *sim)
+{
+    int rc = neighbours_update(sim);
+    if (rc)
+        return rc;
+    size_t *perm = sim->grid.tmp_idx; /* grid scratch, free until next build */
+    grid_owned_order(&sim->grid, sim->n_owned, perm);
+    return particles_permute(sim, perm);
+}
+
+int rates_density(sph_sim *sim, int force_summation)
+{
+    int rc = neighbours_update(sim);
+    if (rc)
+        return rc;
+    pass_ctx c;
+    ctx_init(&c, sim);
+    pass_density(sim, &c, force_summation);
+    return SPH_OK;
+}
+
+int rates_compute(sph_sim *sim)
+{
+    int rc = neighbours_update(sim);
+    if (rc)
+        return rc;
+    particle_arrays *pa = &sim->pa;
+    const size_t no = sim->n_owned;
+    const int dim = sim->dim;
+    pass_ctx c;
+    ctx_init(&c, sim);
+
+    pass_density(sim, &c, 0);
+    if (c.summation)
+        halos_copy(sim, pa->rho);
+    halos_copy(sim, pa->rhoH);
+    rc = eos_update(sim);
+    if (rc)
+        return rc;
+    halos_copy(sim, pa->T);
+
+    for (int k = 0; k < dim * dim; k++)
+        memset(pa->S[k], 0, no * sizeof(double));
+    for (int d = 0; d < dim; d++)
+        memset(pa->q[d], 0, no * sizeof(double));
+    if (c.continuity)
+        memset(pa->drho, 0, no * sizeof(double));
+    GRID_FOR_EACH_PAIR(&sim->grid, no, gradient_pair, &c);
+    finish_stress(sim, &c);
+    for (int k = 0; k < dim * dim; k++)
+        halos_copy(sim, pa->S[k]);
+    if (c.two_step)
+        for (int d = 0; d < dim; d++)
+            halos_copy(sim, pa->q[d]);
+    if (c.cohesive)
+        halos_copy(sim, pa->pc);
+    if (c.as_eps > 0)
+        halos_copy(sim, pa->R);
+
+    for (int d = 0; d < dim; d++)
+        memset(pa->a[d], 0, no * sizeof(double));
+    memset(pa->de, 0, no * sizeof(double));
+    GRID_FOR_EACH_PAIR(&sim->grid, no, force_pair, &c);
+    for (int d = 0; d < dim; d++)
+        if (sim->par.g[d] != 0.0)
+            for (size_t i = 0; i < no; i++)
+                pa->a[d][i] += sim->par.g[d];
+    return SPH_OK;
+}

@@ -1,0 +1,285 @@
+/*
+ * sim.c - the simulation handle: create/destroy, kernel and EOS selection,
+ * init, stepping and the simple queries.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "sim.h"
+#include "eos/eos_registry.h"
+#include "kernels/kernel_registry.h"
+
+static void eos_reset_params(sph_sim *sim)
+{
+    for (int k = 0; k < SPH_EOS_MAX_PARAMS; k++)
+        sim->eos_params[k] = k < sim->eos->nparams ? sim->eos->param_defaults[k] : 0.0;
+}
+
+SPH_API int sph_sim_create(int dim, sph_sim **out)
+{
+    if (!out)
+        return SPH_ERR_NULL;
+    *out = NULL;
+    sph_sim *sim = calloc(1, sizeof *sim);
+    if (!sim)
+        return SPH_ERR_NOMEM;
+    *out = sim;
+    sim->dim = (dim >= 1 && dim <= 3) ? dim : 1;
+    sim->kernel = sph_kernel_find("hyperbolic");
+    sim->eos = sph_eos_find("vdw");
+    sim->max_density = HUGE_VAL;
+    sim->min_pair_distance = HUGE_VAL;
+    params_set_defaults(sim);
+    if (dim < 1 || dim > 3) {
+        sim->failed = 1;
+        return sim_fail(sim, SPH_ERR_DIM, "dim must be 1, 2 or 3, got %d", dim);
+    }
+    if (!sim->kernel || !sim->eos) {
+        sim->failed = 1;
+        return sim_fail(sim, SPH_ERR_TABLE, "built-in hyperbolic kernel or vdw EOS missing");
+    }
+    eos_reset_params(sim);
+    return SPH_OK;
+}
+
+SPH_API void sph_sim_destroy(sph_sim **simp)
+{
+    if (!simp || !*simp)
+        return;
+    sph_sim *sim = *simp;
+    particles_free(&sim->pa);
+    backup_free(&sim->backup);
+    grid_free(&sim->grid);
+    kernel_sampled_free(&sim->wh);
+    kernel_sampled_free(&sim->wH);
+    free(sim->halo_src);
+    for (int d = 0; d < 3; d++)
+        free(sim->halo_shift[d]);
+    free(sim);
+    *simp = NULL;
+}
+
+SPH_API int sph_sim_dim(const sph_sim *sim) { return sim ? sim->dim : 0; }
+
+static int refuse_after_init(sph_sim *sim, const char *what)
+{
+    if (sim->initialised)
+        return sim_fail(sim, SPH_ERR_STATE, "%s: not allowed after sph_init", what);
+    return SPH_OK;
+}
+
+SPH_API int sph_use_kernel(sph_sim *sim, const sph_kernel_type *kernel)
+{
+    int rc = sim_check_usable(sim);
+    if (rc || (rc = refuse_after_init(sim, "sph_use_kernel")))
+        return rc;
+    char err[256];
+    rc = kernel_table_check(kernel, err, sizeof err);
+    if (rc)
+        return sim_fail(sim, rc, "sph_use_kernel: %s", err);
+    sim->kernel = kernel;
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API int sph_set_kernel(sph_sim *sim, const char *name)
+{
+    int rc = sim_check_usable(sim);
+    if (rc || (rc = refuse_after_init(sim, "sph_set_kernel")))
+        return rc;
+    if (!name)
+        return sim_fail(sim, SPH_ERR_NULL, "sph_set_kernel: name is NULL");
+    const sph_kernel_type *k = sph_kernel_find(name);
+    if (!k) {
+        char names[512];
+        kernel_names_list(names, sizeof names);
+        return sim_fail(sim, SPH_ERR_UNKNOWN_KERNEL, "unknown kernel '%s'; valid kernels: %s",
+                        name, names);
+    }
+    sim->kernel = k;
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API int sph_use_eos(sph_sim *sim, const sph_eos_type *eos)
+{
+    int rc = sim_check_usable(sim);
+    if (rc || (rc = refuse_after_init(sim, "sph_use_eos")))
+        return rc;
+    char err[256];
+    rc = eos_table_check(eos, err, sizeof err);
+    if (rc)
+        return sim_fail(sim, rc, "sph_use_eos: %s", err);
+    sim->eos = eos;
+    eos_reset_params(sim);
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API int sph_set_eos(sph_sim *sim, const char *name)
+{
+    int rc = sim_check_usable(sim);
+    if (rc || (rc = refuse_after_init(sim, "sph_set_eos")))
+        return rc;
+    if (!name)
+        return sim_fail(sim, SPH_ERR_NULL, "sph_set_eos: name is NULL");
+    const sph_eos_type *e = sph_eos_find(name);
+    if (!e) {
+        char names[512];
+        eos_names_list(names, sizeof names);
+        return sim_fail(sim, SPH_ERR_UNKNOWN_EOS,
+                        "unknown equation of state '%s'; valid EOS: %s", name, names);
+    }
+    sim->eos = e;
+    eos_reset_params(sim);
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API const char *sph_kernel_name(const sph_sim *sim)
+{
+    return sim && sim->kernel ? sim->kernel->name : NULL;
+}
+
+SPH_API const char *sph_eos_name(const sph_sim *sim)
+{
+    return sim && sim->eos ? sim->eos->name : NULL;
+}
+
+/* c_v = de/dT by a central difference of the caloric EOS (exact for EOSes
+ * linear in T such as vdw and the ideal gas) at the first particle. */
+static int estimate_cv(sph_sim *sim)
+{
+    double rho[2] = {sim->pa.rho[0], sim->pa.rho[0]};
+    double T0 = sim->pa.T[0], dT = 1e-3 * T0;
+    double T[2] = {T0 - dT, T0 + dT}, e[2];
+    if (sim->eos->energy(sim->eos, sim->eos_params, 2, rho, T, e))
+        return sim_fail(sim, SPH_ERR_CALLBACK, "EOS '%s': energy function failed at init",
+                        sim->eos->name);
+    sim->cv = (e[1] - e[0]) / (2.0 * dT);
+    if (!(sim->cv > 0) || !isfinite(sim->cv))
+        sim->cv = 1.0; /* only scales the conduction step limit */
+    return SPH_OK;
+}
+
+int sim_prepare(sph_sim *sim)
+{
+    int rc = params_finalise(sim);
+    if (rc)
+        return rc;
+    kernel_sampled_free(&sim->wh);
+    kernel_sampled_free(&sim->wH);
+    rc = kernel_sampled_init(&sim->wh, sim->kernel, sim->dim, sim->par.h);
+    if (!rc)
+        rc = kernel_sampled_init(&sim->wH, sim->kernel, sim->dim, sim->par.H);
+    if (rc)
+        return sim_fail(sim, rc, "kernel '%s' could not be sampled at h = %g, H = %g",
+                        sim->kernel->name, sim->par.h, sim->par.H);
+    sim->max_density = sim->eos->max_density
+                           ? sim->eos->max_density(sim->eos, sim->eos_params)
+                           : HUGE_VAL;
+    if (!(sim->max_density > 0))
+        sim->max_density = HUGE_VAL;
+    return SPH_OK;
+}
+
+/* Monaghan's artificial stress scales with W(r)/W(dx) for the initial mean
+ * spacing dx unless the user fixed it. */
+static int prepare_artificial_stress(sph_sim *sim)
+{
+    if (!(sim->par.artificial_stress > 0))
+        return SPH_OK;
+    double dx = sim->par.artificial_stress_dx;
+    if (dx == 0.0) {
+        double vol = 0.0;
+        for (size_t i = 0; i < sim->n_owned; i++)
+            vol += sim->pa.m[i] / sim->pa.rho[i];
+        dx = pow(vol / (double)sim->n_owned, 1.0 / sim->dim);
+        sim->par.artificial_stress_dx = dx;
+    }
+    sim->as_wdx = kernel_sampled_w(&sim->wh, dx);
+    if (!(sim->as_wdx > 0))
+        return sim_fail(sim, SPH_ERR_RANGE,
+                        "artificial_stress_dx = %g lies outside the kernel support %g", dx,
+                        sim->wh.radius);
+    return SPH_OK;
+}
+
+SPH_API int sph_init(sph_sim *sim)
+{
+    int rc = sim_check_usable(sim);
+    if (rc || (rc = refuse_after_init(sim, "sph_init")))
+        return rc;
+    if (sim->n_owned == 0)
+        return sim_fail(sim, SPH_ERR_PARTICLES,
+                        "no particles: call sph_add_particles before sph_init");
+    if ((rc = sim_prepare(sim)))
+        return rc;
+    sim->time = 0.0;
+    sim->step = 0;
+    /* initial density: the user's, or summation (plain, also as the first
+     * guess of the normalised form) */
+    rc = rates_density(sim, !sim->rho_given);
+    if (rc)
+        return rc;
+    if (!(sim->min_pair_distance > 0))
+        return sim_fail(sim, SPH_ERR_PARTICLES, "particles %lld and %lld coincide",
+                        (long long)sim->min_pair_id[0], (long long)sim->min_pair_id[1]);
+    for (size_t i = 0; i < sim->n_owned; i++)
+        if (sim->pa.rho[i] >= sim->max_density)
+            return sim_fail(sim, SPH_ERR_PARTICLES,
+                            "initial density %g of particle %lld is at or above the EOS "
+                            "limit %g (1/b): space the particles further apart",
+                            sim->pa.rho[i], (long long)sim->pa.id[i], sim->max_density);
+    if ((rc = prepare_artificial_stress(sim)) || (rc = estimate_cv(sim)) ||
+        (rc = eos_energy_from_temperature(sim)))
+        return rc;
+    if ((rc = rates_compute(sim)) || (rc = state_check(sim, 1)))
+        return rc;
+    sim->initialised = 1;
+    sim->dt = sim->par.dt > 0 ? sim->par.dt : timestep_compute(sim);
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+static int require_init(sph_sim *sim, const char *what)
+{
+    int rc = sim_check_usable(sim);
+    if (rc)
+        return rc;
+    if (!sim->initialised)
+        return sim_fail(sim, SPH_ERR_STATE, "%s: call sph_init first", what);
+    return SPH_OK;
+}
+
+SPH_API int sph_step(sph_sim *sim, long nsteps)
+{
+    int rc = require_init(sim, "sph_step");
+    if (rc)
+        return rc;
+    if (nsteps < 0)
+        return sim_fail(sim, SPH_ERR_RANGE, "sph_step: nsteps must be >= 0, got %ld", nsteps);
+    for (long k = 0; k < nsteps; k++)
+        if ((rc = integrate_step(sim)))
+            return rc;
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API int sph_run_until(sph_sim *sim, double t_end, long max_steps)
+{
+    int rc = require_init(sim, "sph_run_until");
+    if (rc)
+        return rc;
+    if (!isfinite(t_end))
+        return sim_fail(sim, SPH_ERR_RANGE, "sph_run_until: t_end must be finite, got %g", t_end);
+    for (long k = 0; sim->time < t_end && (max_steps <= 0 || k < max_steps); k++)
+        if ((rc = integrate_step(sim)))
+            return rc;
+    sim_clear_error(sim);
+    return SPH_OK;
+}
+
+SPH_API double sph_time(const sph_sim *sim) { return sim ? sim->time : NAN; }
+SPH_API long sph_step_count(const sph_sim *sim) { return sim ? sim->step : -1; }
+SPH_API double sph_dt(const sph_sim *sim) { return sim ? sim->dt : NAN; }
