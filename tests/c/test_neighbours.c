@@ -1,2 +1,146 @@
-/* placeholder until the test is written */
-int main(void) { return 77; }
+/*
+ * test_neighbours.c - the cell lists find exactly the pairs brute force
+ * finds, each unordered pair once, in 1, 2 and 3D, with open boundaries and
+ * with periodic images (halos); the only O(N^2) loop of the project.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_rng.h>
+#include "check.h"
+#include "sim.h"
+
+typedef struct pair_count {
+    size_t n_owned;
+    double radius2;
+    int dim;
+    double *const *x;
+    const size_t *owner;      /* owner of each particle (identity for owned) */
+    unsigned *count;          /* n_owned x n_owned: times (a, b) was seen   */
+    size_t visited_bad;       /* halo-halo pairs passed to the body         */
+} pair_count;
+
+static inline void count_pair(pair_count *c, size_t i, size_t j)
+{
+    if (i >= c->n_owned && j >= c->n_owned) {
+        c->visited_bad++;
+        return;
+    }
+    double r2 = 0;
+    for (int d = 0; d < c->dim; d++) {
+        double dx = c->x[d][i] - c->x[d][j];
+        r2 += dx * dx;
+    }
+    if (r2 >= c->radius2)
+        return;
+    size_t a = c->owner[i], b = c->owner[j];
+    /* an owned-halo pair counts for the owned side only */
+    if (i < c->n_owned)
+        c->count[a * c->n_owned + b]++;
+    if (j < c->n_owned)
+        c->count[b * c->n_owned + a]++;
+}
+
+/* brute force: minimum-image distance along periodic axes */
+static double min_image_r2(double *const *x, int dim, size_t a, size_t b, const double *L)
+{
+    double r2 = 0;
+    for (int d = 0; d < dim; d++) {
+        double dx = x[d][a] - x[d][b];
+        if (L[d] > 0)
+            dx -= L[d] * round(dx / L[d]);
+        r2 += dx * dx;
+    }
+    return r2;
+}
+
+static void run_case(int dim, size_t n, unsigned periodic, gsl_rng *rng)
+{
+    sph_sim *sim;
+    CHECK_OK(sph_sim_create(dim, &sim));
+    CHECK_OK(sph_set_param(sim, "h", 0.5));
+    CHECK_OK(sph_set_param(sim, "H", 1.0));
+    double side = dim == 1 ? 40.0 : dim == 2 ? 12.0 : 6.5, L[3] = {0, 0, 0};
+    const char *axes[] = {"none", "x", "y", "xy", "z", "xz", "yz", "xyz"};
+    CHECK_OK(sph_set_option(sim, "periodic", axes[periodic]));
+    for (int d = 0; d < dim; d++) {
+        char key[16];
+        snprintf(key, sizeof key, "box_min_%c", "xyz"[d]);
+        CHECK_OK(sph_set_param(sim, key, 0.0));
+        snprintf(key, sizeof key, "box_max_%c", "xyz"[d]);
+        CHECK_OK(sph_set_param(sim, key, side));
+        if (periodic & (1u << d))
+            L[d] = side;
+    }
+    double *pos = malloc(n * (size_t)dim * sizeof *pos), *m = malloc(n * sizeof *m),
+           *T = malloc(n * sizeof *T);
+    for (size_t i = 0; i < n; i++) {
+        for (int d = 0; d < dim; d++)
+            pos[i * (size_t)dim + (size_t)d] = side * gsl_rng_uniform(rng);
+        m[i] = 1.0;
+        T[i] = 0.3;
+    }
+    CHECK_OK(sph_add_particles(sim, n, pos, NULL, m, T));
+    CHECK_OK(sim_prepare(sim));
+    CHECK_OK(halos_build(sim));
+    double radius = 2.0; /* kernel support 2 x H */
+    char err[256];
+    CHECK_OK(grid_build(&sim->grid, dim, sim->n_total, sim->pa.x, radius, err, sizeof err));
+    size_t *owner = malloc(sim->n_total * sizeof *owner);
+    for (size_t i = 0; i < sim->n_total; i++)
+        owner[i] = i < n ? i : sim->halo_src[i - n];
+    pair_count c = {n, radius * radius, dim, sim->pa.x, owner,
+                    calloc(n * n, sizeof(unsigned)), 0};
+    GRID_FOR_EACH_PAIR(&sim->grid, n, count_pair, &c);
+    size_t mismatches = 0, pairs = 0;
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = 0; b < n; b++) {
+            if (a == b)
+                continue;
+            unsigned want = min_image_r2(sim->pa.x, dim, a, b, L) < radius * radius;
+            pairs += want;
+            if (c.count[a * n + b] != want)
+                mismatches++;
+        }
+    CHECK_MSG(mismatches == 0, "dim %d periodic %u: %zu of %zu pair counts differ", dim, periodic,
+              mismatches, pairs);
+    CHECK_MSG(pairs > 10 * n / 2, "dim %d: the test must have many pairs (%zu)", dim, pairs);
+    CHECK(c.visited_bad == 0);
+    free(c.count);
+    free(owner);
+    free(pos);
+    free(m);
+    free(T);
+    sph_sim_destroy(&sim);
+}
+
+/* A particle far away adds one occupied cell, not a huge dense grid. */
+static void far_particle(void)
+{
+    neighbour_grid g;
+    memset(&g, 0, sizeof g);
+    double xs[3] = {0.0, 0.5, 1e9}, ys[3] = {0.0, 0.5, -1e9}, zs[3] = {0, 0, 0};
+    double *x[3] = {xs, ys, zs};
+    char err[256];
+    CHECK_OK(grid_build(&g, 2, 3, x, 1.0, err, sizeof err));
+    CHECK(g.ncells == 2);
+    double bad[3] = {0.0, NAN, 1.0};
+    double *xb[3] = {bad, ys, zs};
+    CHECK(grid_build(&g, 2, 3, xb, 1.0, err, sizeof err) == SPH_ERR_DOMAIN);
+    grid_free(&g);
+}
+
+int main(void)
+{
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 12345);
+    for (int dim = 1; dim <= 3; dim++) {
+        size_t n = dim == 1 ? 120 : dim == 2 ? 300 : 400;
+        run_case(dim, n, 0, rng);
+        run_case(dim, n, 1, rng);                       /* x only   */
+        run_case(dim, n, (1u << dim) - 1, rng);         /* all axes */
+    }
+    far_particle();
+    gsl_rng_free(rng);
+    return check_summary();
+}

@@ -39,15 +39,16 @@
 /* Below this distance from Tc, tau = 1 - T/Tc, the loop is so flat that the
  * construction loses digits: F scales as (v_v - v_l)^4 while its terms carry
  * rounding of order (v_v - v_l), so the densities come out with a relative
- * error of about 1e-16 / (64 tau^1.5) (1.5e-13 here).  The critical expansion
- * of binodal_critical is used instead; its first neglected term is below
- * 1e-15 here. */
+ * error growing like 1e-16 / tau^1.5 (measured against a 60-digit solution:
+ * 1e-14 at tau = 1e-2, 1.5e-13 at 1e-3, 5e-11 at 3e-5).  Below it the
+ * critical expansion of binodal_critical is used; its first neglected term
+ * is below 1e-15 here. */
 #define BINODAL_TAU_SERIES 1e-3
 
 /* Lowest pressure of the bracket, in units of k T / b: the vapour volume
  * ~ kT/P enters the cubic's coefficients cubed, which must not overflow.
  * Coexistence below it (vapour density < ~1e-100 / b, i.e. T below about
- * 0.012 Tc) is reported as SPH_ERR_NUMERIC. */
+ * 0.015 Tc) is reported as SPH_ERR_NUMERIC. */
 #define BINODAL_P_FLOOR 1e-100
 
 #define BINODAL_MAX_ITER 200
@@ -254,9 +255,11 @@ static int binodal_equal_area(double t, double *vl, double *vv)
  *     E = (2/5) tau + (128/875) tau^2 + (136/3125) tau^3 + e4 tau^4,
  *     O = 2 tau^(1/2) - (13/25) tau^(3/2) - (1359/17500) tau^(5/2)
  *         + o7 tau^(7/2).
- * The rational coefficients were identified, and e4, o7 fitted, from
- * 60-digit solutions of the equal-p, equal-mu conditions (tau = 1e-12..1e-5);
- * the leading terms are the textbook 1 +- 2 tau^(1/2). */
+ * The rational coefficients were identified (to 10 digits or more) and e4,
+ * o7 extrapolated from 60-digit solutions of the equal-p, equal-mu
+ * conditions at tau = 1e-12 .. 4e-5; the leading terms are the textbook
+ * 1 +- 2 tau^(1/2).  Against those solutions the expansion is good to 1e-15
+ * for tau < 1e-3. */
 static void binodal_critical(double tau, double *rl, double *rv)
 {
     const double e4 = -1.7592282e-3, o7 = -8.2267755e-3;

@@ -8,7 +8,6 @@
  * by sph_eos_at/find stays valid forever; the mutex only guards the slots
  * and the count against concurrent registration.
  */
-#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
@@ -114,8 +113,8 @@ int eos_table_check(const sph_eos_type *e, char *err, size_t errlen)
     return eos_params_check(e, err, errlen);
 }
 
-/* Lookup by name among built-ins and the first nuser user tables; the
- * caller holds eos_lock. */
+/* Lookup by name among built-ins and user tables; the caller holds
+ * eos_lock. */
 static const sph_eos_type *eos_find_locked(const char *name)
 {
     size_t i;

@@ -17,7 +17,10 @@
  *   /State/<array>      the integrator's state in its internal particle order,
  *                       so that sph_read_snapshot restarts bit for bit:
  *                       x, v, a (n x dim, row-major), m, rho, rhoH, drho, e,
- *                       de, nnb (n) as float64, id (n, int64)
+ *                       de, nnb (n) as float64, id (n, int64); attributes
+ *                       cv and as_wdx (what sph_init derived from the initial
+ *                       state: c_v for the conduction step limit, W(dx) of
+ *                       the artificial stress)
  *   /Xdmf/zeros         1D only: n zeros, the Y and Z of the XDMF geometry
  *
  * The file is written as "<path>.tmp", flushed, closed (and fsync'ed), then
@@ -205,6 +208,11 @@ static int write_state(writer *w, double *buf)
                                       sizeof w->why);
     if (!rc)
         rc = h5u_write_dataset_int64(g, "id", n, 0, pa->id, w->why, sizeof w->why);
+    /* set-up quantities sph_init derives from the initial state */
+    if (!rc)
+        rc = h5u_write_attr_double(g, "cv", sim->cv, w->why, sizeof w->why);
+    if (!rc)
+        rc = h5u_write_attr_double(g, "as_wdx", sim->as_wdx, w->why, sizeof w->why);
     H5Gclose(g);
     return rc;
 }
