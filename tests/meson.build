@@ -20,3 +20,7 @@ endforeach
 if get_option('python')
   subdir('python')
 endif
+
+test('c_example_installed', find_program('c/test_c_example.sh'),
+     args: [meson.project_build_root(), meson.project_source_root()],
+     suite: 'c', timeout: 300, is_parallel: false)
