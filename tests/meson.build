@@ -17,6 +17,16 @@ foreach name, src : c_tests
        workdir: meson.current_build_dir())
 endforeach
 
+# Long physics runs: meson test --suite slow
+slow_c_tests = {
+  'drop2d_formation': 'c/test_drop2d_formation.c',
+}
+foreach name, src : slow_c_tests
+  exe = executable('test_' + name, src, 'c/check.c',
+    dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep])
+  test(name, exe, suite: 'slow', timeout: 1200, workdir: meson.current_build_dir())
+endforeach
+
 if get_option('python')
   subdir('python')
 endif

@@ -1,2 +1,617 @@
-/* placeholder until the test is written */
-int main(void) { return 77; }
+/*
+ * test_snapshot.c - HDF5 snapshots and the XDMF index.
+ *
+ *   - round trip: a 2D vdW drop stepped 20 steps, written, read back: every
+ *     field, parameter, option, the kernel, EOS, time, step and dt equal bit
+ *     for bit; then both stepped 30 more steps stay bit-identical (leapfrog,
+ *     midpoint, adaptive step, periodic x, and a variant with thermostat,
+ *     two-step heat flux, normalised density, artificial stress and frequent
+ *     re-sorts); 1D and 3D round trips too;
+ *   - XDMF over 3 snapshots (2D and 1D): a temporal collection with 3 grids
+ *     at the right times, relative paths;
+ *   - errors: unwritable folder, missing file, truncated and non-HDF5 files,
+ *     mutated bytes (no crash), a failed overwrite keeps the old file,
+ *     uninitialised sims, NULL arguments; HDF5's error printing is left as
+ *     the caller set it and never used;
+ *   - several threads writing and reading at once.
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <hdf5.h>
+#include "check.h"
+#include "sph/sph.h"
+
+
+static char tmpdir[64];
+
+static void path_in(char *buf, size_t len, const char *name)
+{
+    snprintf(buf, len, "%s/%s", tmpdir, name);
+}
+
+typedef struct drop_case {
+    const char *name;
+    int dim;
+    const char *integrator;
+    double dt;
+    const char *periodic;
+    int extras; /* thermostat, two-step heat, normalised density, ... */
+} drop_case;
+
+/* A square (cubic) lattice, dx = 0.75 (2D), with a shear flow and a
+ * temperature ripple so that every field is non-trivial. */
+static sph_sim *make_drop(const drop_case *dc)
+{
+    sph_sim *sim = NULL;
+    int rc = sph_sim_create(dc->dim, &sim);
+    CHECK_OK(rc);
+    if (rc)
+        return sim;
+    const int dim = dc->dim;
+    const int ns = dim == 1 ? 16 : dim == 2 ? 8 : 4;
+    const double dx = dim == 1 ? 0.6 : dim == 2 ? 0.75 : 0.82;
+    size_t n = 1;
+    for (int d = 0; d < dim; d++)
+        n *= (size_t)ns;
+    double *pos = malloc(n * (size_t)dim * sizeof *pos);
+    double *vel = malloc(n * (size_t)dim * sizeof *vel);
+    double *m = malloc(n * sizeof *m), *T = malloc(n * sizeof *T);
+    for (size_t i = 0; i < n; i++) {
+        size_t rest = i;
+        for (int d = 0; d < dim; d++) {
+            pos[i * (size_t)dim + (size_t)d] = (double)(rest % (size_t)ns) * dx;
+            rest /= (size_t)ns;
+        }
+        double x = pos[i * (size_t)dim], y = dim > 1 ? pos[i * (size_t)dim + 1] : 0.0;
+        for (int d = 0; d < dim; d++)
+            vel[i * (size_t)dim + (size_t)d] = 0.02 * (d + 1);
+        vel[i * (size_t)dim] += 0.1 * sin(y + 0.3 * x);
+        if (dim > 1)
+            vel[i * (size_t)dim + 1] += 0.1 * cos(x);
+        m[i] = 1.0;
+        T[i] = 0.3 + 0.05 * sin(0.7 * x);
+    }
+    CHECK_OK(sph_set_param(sim, "h", 1.0));
+    CHECK_OK(sph_set_param(sim, "eta", 1.0));
+    CHECK_OK(sph_set_param(sim, "zeta", 0.1));
+    CHECK_OK(sph_set_param(sim, "kappa", 5.0));
+    CHECK_OK(sph_set_param(sim, "dt", dc->dt));
+    CHECK_OK(sph_set_option(sim, "integrator", dc->integrator));
+    if (dc->periodic) {
+        CHECK_OK(sph_set_option(sim, "periodic", dc->periodic));
+        /* the lattice continues across the faces */
+        CHECK_OK(sph_set_param(sim, "box_min_x", -0.5 * dx));
+        CHECK_OK(sph_set_param(sim, "box_max_x", (ns - 0.5) * dx));
+    }
+    if (dc->extras) {
+        CHECK_OK(sph_set_option(sim, "thermostat", "scaling"));
+        CHECK_OK(sph_set_param(sim, "thermostat_T", 0.32));
+        CHECK_OK(sph_set_param(sim, "thermostat_every", 3));
+        CHECK_OK(sph_set_param(sim, "thermostat_tau", 0.05));
+        CHECK_OK(sph_set_option(sim, "heat_flux", "two_step"));
+        CHECK_OK(sph_set_option(sim, "density", "normalized"));
+        CHECK_OK(sph_set_param(sim, "artificial_stress", 0.2));
+        CHECK_OK(sph_set_param(sim, "resort_every", 7));
+        CHECK_OK(sph_set_param(sim, "g_y", -0.01));
+    }
+    CHECK_OK(sph_add_particles(sim, n, pos, vel, m, T));
+    free(pos);
+    free(vel);
+    free(m);
+    free(T);
+    rc = sph_init(sim);
+    CHECK_MSG(rc == SPH_OK, "%s: sph_init: %s", dc->name, sph_last_error(sim));
+    return sim;
+}
+
+/* Every field of a and b equal bit for bit; returns the number that differ. */
+static int compare_fields(const sph_sim *a, const sph_sim *b, const char *what)
+{
+    int bad = 0;
+    size_t n = sph_count(a);
+    if (sph_count(b) != n) {
+        CHECK_MSG(0, "%s: %zu vs %zu particles", what, n, sph_count(b));
+        return 1;
+    }
+    int dim = sph_sim_dim(a);
+    for (size_t f = 0; f < sph_field_count(); f++) {
+        const sph_field_info *info = sph_field_at(f);
+        size_t len = n * (size_t)(info->components ? info->components : dim);
+        double *fa = malloc(len * sizeof *fa), *fb = malloc(len * sizeof *fb);
+        int ra = sph_get_field(a, info->name, fa, len);
+        int rb = sph_get_field(b, info->name, fb, len);
+        int same = ra == SPH_OK && rb == SPH_OK && memcmp(fa, fb, len * sizeof *fa) == 0;
+        if (!same) {
+            size_t k = 0;
+            while (k < len && memcmp(&fa[k], &fb[k], sizeof *fa) == 0)
+                k++;
+            CHECK_MSG(same, "%s: field '%s' differs (rc %d/%d) at %zu: %.17g vs %.17g", what,
+                      info->name, ra, rb, k, k < len ? fa[k] : 0.0, k < len ? fb[k] : 0.0);
+            bad++;
+        }
+        free(fa);
+        free(fb);
+    }
+    return bad;
+}
+
+static void compare_setup(const sph_sim *a, const sph_sim *b, const char *what)
+{
+    CHECK_MSG(strcmp(sph_kernel_name(a), sph_kernel_name(b)) == 0, "%s: kernel", what);
+    CHECK_MSG(strcmp(sph_eos_name(a), sph_eos_name(b)) == 0, "%s: eos", what);
+    CHECK_MSG(sph_sim_dim(a) == sph_sim_dim(b), "%s: dim", what);
+    double ta = sph_time(a), tb = sph_time(b), da = sph_dt(a), db = sph_dt(b);
+    CHECK_MSG(memcmp(&ta, &tb, sizeof ta) == 0, "%s: time %.17g vs %.17g", what, ta, tb);
+    CHECK_MSG(memcmp(&da, &db, sizeof da) == 0, "%s: dt %.17g vs %.17g", what, da, db);
+    CHECK_MSG(sph_step_count(a) == sph_step_count(b), "%s: step %ld vs %ld", what,
+              sph_step_count(a), sph_step_count(b));
+    size_t k;
+    for (k = 0; sph_param_key(a, k); k++) {
+        const char *key = sph_param_key(a, k);
+        double va = 0, vb = 1;
+        int ok = sph_get_param(a, key, &va) == SPH_OK && sph_get_param(b, key, &vb) == SPH_OK &&
+                 memcmp(&va, &vb, sizeof va) == 0;
+        CHECK_MSG(ok, "%s: parameter '%s' %.17g vs %.17g", what, key, va, vb);
+    }
+    CHECK_MSG(sph_param_key(b, k) == NULL, "%s: parameter key lists differ", what);
+    for (k = 0; sph_option_key(k); k++) {
+        char oa[64] = "a", ob[64] = "b";
+        int ok = sph_get_option(a, sph_option_key(k), oa, sizeof oa) == SPH_OK &&
+                 sph_get_option(b, sph_option_key(k), ob, sizeof ob) == SPH_OK &&
+                 strcmp(oa, ob) == 0;
+        CHECK_MSG(ok, "%s: option '%s' '%s' vs '%s'", what, sph_option_key(k), oa, ob);
+    }
+    sph_diag ga, gb;
+    memset(&ga, 0, sizeof ga);
+    memset(&gb, 0, sizeof gb);
+    ga.size = gb.size = sizeof ga;
+    CHECK_OK(sph_diagnostics(a, &ga));
+    CHECK_OK(sph_diagnostics(b, &gb));
+    CHECK_MSG(memcmp(&ga.total, &gb.total, sizeof ga.total) == 0 &&
+                  memcmp(&ga.min_pair_distance, &gb.min_pair_distance, sizeof(double)) == 0,
+              "%s: diagnostics differ (E %.17g vs %.17g)", what, ga.total, gb.total);
+}
+
+static void round_trip(const drop_case *dc)
+{
+    char path[128], what[160];
+    snprintf(path, sizeof path, "%s/rt_%s.h5", tmpdir, dc->name);
+    sph_sim *live = make_drop(dc);
+    if (!live)
+        return;
+    int rc = sph_step(live, 20);
+    CHECK_MSG(rc == SPH_OK, "%s: first 20 steps: %s", dc->name, sph_last_error(live));
+    rc = sph_write_snapshot(live, path);
+    CHECK_MSG(rc == SPH_OK, "%s: write: %s", dc->name, sph_last_error(live));
+    char tmp[160];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    CHECK_MSG(access(tmp, F_OK) != 0, "%s: '%s' left behind", dc->name, tmp);
+
+    sph_sim *back = NULL;
+    rc = sph_read_snapshot(path, &back);
+    CHECK_MSG(rc == SPH_OK, "%s: read: %s", dc->name, sph_last_error(back));
+    if (rc == SPH_OK) {
+        CHECK(strcmp(sph_last_error(back), "") == 0);
+        snprintf(what, sizeof what, "%s after read", dc->name);
+        compare_setup(live, back, what);
+        compare_fields(live, back, what);
+        int ra = sph_step(live, 30), rb = sph_step(back, 30);
+        CHECK_MSG(ra == SPH_OK && rb == SPH_OK, "%s: 30 more steps: %s / %s", dc->name,
+                  sph_last_error(live), sph_last_error(back));
+        snprintf(what, sizeof what, "%s after 30 more steps", dc->name);
+        compare_setup(live, back, what);
+        compare_fields(live, back, what);
+        CHECK(sph_step_count(back) == 50);
+    }
+    sph_sim_destroy(&back);
+    sph_sim_destroy(&live);
+    remove(path);
+}
+
+/* ---- XDMF ---------------------------------------------------------------- */
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    fseek(fp, 0, SEEK_END);
+    long size = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *buf = malloc((size_t)size + 1);
+    size_t got = fread(buf, 1, (size_t)size, fp);
+    fclose(fp);
+    buf[got] = '\0';
+    if (len)
+        *len = got;
+    return buf;
+}
+
+static int count_of(const char *text, const char *needle)
+{
+    int c = 0;
+    for (const char *p = strstr(text, needle); p; p = strstr(p + 1, needle))
+        c++;
+    return c;
+}
+
+static void test_xdmf(int dim)
+{
+    drop_case dc = {"xdmf", dim, "leapfrog", 0.01, NULL, 0};
+    sph_sim *sim = make_drop(&dc);
+    if (!sim)
+        return;
+    char names[3][128];
+    const char *paths[3];
+    double times[3];
+    for (int k = 0; k < 3; k++) {
+        char base[32];
+        snprintf(base, sizeof base, "snap_%dd_%04d.h5", dim, k);
+        path_in(names[k], sizeof names[k], base);
+        paths[k] = names[k];
+        CHECK_OK(sph_step(sim, 5));
+        times[k] = sph_time(sim);
+        CHECK_OK(sph_write_snapshot(sim, paths[k]));
+    }
+    char xdmf[128], err[256] = "x";
+    path_in(xdmf, sizeof xdmf, dim == 1 ? "run1d.xdmf" : "run.xdmf");
+    int rc = sph_write_xdmf(xdmf, 3, paths, err, sizeof err);
+    CHECK_MSG(rc == SPH_OK, "sph_write_xdmf: %s", err);
+    char *text = slurp(xdmf, NULL);
+    CHECK(text != NULL);
+    if (text) {
+        CHECK(strncmp(text, "<?xml", 5) == 0);
+        CHECK(strstr(text, "<Xdmf Version=\"3.0\"") != NULL);
+        CHECK(strstr(text, "GridType=\"Collection\" CollectionType=\"Temporal\"") != NULL);
+        CHECK(count_of(text, "GridType=\"Uniform\"") == 3);
+        CHECK(count_of(text, "TopologyType=\"Polyvertex\"") == 3);
+        CHECK(count_of(text, "<Grid") == 4 && count_of(text, "</Grid>") == 4);
+        CHECK(count_of(text, "<Attribute ") == 3 * (int)sph_field_count());
+        CHECK(count_of(text, "<Attribute ") == count_of(text, "</Attribute>"));
+        for (int k = 0; k < 3; k++) {
+            char want[64];
+            snprintf(want, sizeof want, "<Time Value=\"%.17g\"/>", times[k]);
+            CHECK_MSG(strstr(text, want) != NULL, "missing %s", want);
+            /* same folder: the bare file name */
+            char ref[96];
+            snprintf(ref, sizeof ref, ">snap_%dd_%04d.h5:/Particles/position<", dim, k);
+            CHECK_MSG(strstr(text, ref) != NULL, "missing relative reference %s", ref);
+        }
+        CHECK(strstr(text, tmpdir) == NULL);
+        if (dim == 1) {
+            CHECK(count_of(text, "GeometryType=\"X_Y_Z\"") == 3);
+            CHECK(count_of(text, ":/Xdmf/zeros<") == 6);
+        } else if (dim == 2) {
+            CHECK(count_of(text, "GeometryType=\"XY\"") == 3);
+            CHECK(strstr(text, "Name=\"velocity\" AttributeType=\"Matrix\"") != NULL);
+            CHECK(strstr(text, "Name=\"density\" AttributeType=\"Scalar\"") != NULL);
+        }
+        free(text);
+    }
+    char tmp[160];
+    snprintf(tmp, sizeof tmp, "%s.tmp", xdmf);
+    CHECK(access(tmp, F_OK) != 0);
+
+    /* errors: a missing snapshot; the old index stays */
+    const char *bad[2] = {paths[0], "/nonexistent/dir/x.h5"};
+    err[0] = '\0';
+    rc = sph_write_xdmf(xdmf, 2, bad, err, sizeof err);
+    CHECK(rc == SPH_ERR_IO);
+    CHECK(strstr(err, "/nonexistent/dir/x.h5") != NULL);
+    text = slurp(xdmf, NULL);
+    CHECK(text && count_of(text, "GridType=\"Uniform\"") == 3);
+    free(text);
+    CHECK(access(tmp, F_OK) != 0);
+    CHECK(sph_write_xdmf(NULL, 0, NULL, NULL, 0) == SPH_ERR_NULL);
+    CHECK(sph_write_xdmf("/nonexistent/dir/run.xdmf", 3, paths, err, sizeof err) ==
+          SPH_ERR_IO);
+    remove(xdmf);
+    for (int k = 0; k < 3; k++)
+        remove(paths[k]);
+    sph_sim_destroy(&sim);
+}
+
+/* ---- errors -------------------------------------------------------------- */
+
+static int h5_print_calls;
+static herr_t counting_printer(hid_t stack, void *data)
+{
+    (void)stack;
+    (void)data;
+    h5_print_calls++;
+    return 0;
+}
+
+/* HDF5 identifiers in use (libsph must close every one it opens). */
+static long h5_ids(void)
+{
+    static const H5I_type_t types[] = {H5I_FILE,  H5I_GROUP, H5I_DATATYPE, H5I_DATASPACE,
+                                       H5I_DATASET, H5I_ATTR, H5I_GENPROP_LST};
+    long total = 0;
+    H5E_auto2_t func = NULL;
+    void *data = NULL;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* an unused type is an error */
+    for (size_t k = 0; k < sizeof types / sizeof types[0]; k++) {
+        hsize_t n = 0;
+        if (H5Inmembers(types[k], &n) >= 0)
+            total += (long)n;
+    }
+    H5Eclear2(H5E_DEFAULT);
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    return total;
+}
+
+static int copy_prefix(const char *from, const char *to, size_t bytes)
+{
+    size_t len;
+    char *buf = slurp(from, &len);
+    if (!buf)
+        return -1;
+    FILE *fp = fopen(to, "wb");
+    if (!fp) {
+        free(buf);
+        return -1;
+    }
+    fwrite(buf, 1, bytes < len ? bytes : len, fp);
+    fclose(fp);
+    free(buf);
+    return 0;
+}
+
+static void expect_read_failure(const char *path, const char *what, int allow_ok)
+{
+    sph_sim *s = NULL;
+    long ids = h5_ids();
+    int rc = sph_read_snapshot(path, &s);
+    CHECK_MSG(h5_ids() == ids, "%s: %ld HDF5 identifiers leaked", what, h5_ids() - ids);
+    if (allow_ok && rc == SPH_OK) {
+        CHECK(s != NULL);
+        sph_sim_destroy(&s);
+        return;
+    }
+    CHECK_MSG(rc == SPH_ERR_IO || rc == SPH_ERR_FORMAT, "%s: rc %d (%s)", what, rc,
+              sph_last_error(s));
+    CHECK_MSG(s != NULL, "%s: no handle", what);
+    if (s) {
+        CHECK_MSG(strstr(sph_last_error(s), path) != NULL, "%s: message '%s' lacks the path",
+                  what, sph_last_error(s));
+        CHECK(sph_step(s, 1) == SPH_ERR_STATE);
+        CHECK(sph_write_snapshot(s, path) == SPH_ERR_STATE);
+    }
+    sph_sim_destroy(&s);
+}
+
+static void test_errors(void)
+{
+    /* the caller's HDF5 printing setting survives, and is never used */
+    H5Eset_auto2(H5E_DEFAULT, counting_printer, &h5_print_calls);
+
+    drop_case dc = {"errors", 2, "leapfrog", 0.01, NULL, 0};
+    sph_sim *sim = make_drop(&dc);
+    if (!sim)
+        return;
+    CHECK_OK(sph_step(sim, 3));
+
+    /* unwritable folder */
+    int rc = sph_write_snapshot(sim, "/nonexistent/dir/x.h5");
+    CHECK(rc == SPH_ERR_IO);
+    CHECK(strstr(sph_last_error(sim), "/nonexistent/dir/x.h5") != NULL);
+    CHECK(access("/nonexistent/dir/x.h5", F_OK) != 0);
+    CHECK(access("/nonexistent/dir/x.h5.tmp", F_OK) != 0);
+    CHECK_OK(sph_step(sim, 1)); /* a failed write does not spoil the sim */
+
+    /* missing file */
+    char missing[128];
+    path_in(missing, sizeof missing, "missing.h5");
+    sph_sim *s = NULL;
+    rc = sph_read_snapshot(missing, &s);
+    CHECK(rc == SPH_ERR_IO);
+    CHECK(s != NULL);
+    CHECK(s && strstr(sph_last_error(s), missing) != NULL);
+    sph_sim_destroy(&s);
+    expect_read_failure(missing, "missing", 0);
+    expect_read_failure(tmpdir, "a folder", 0);
+
+    /* a valid snapshot, then damaged copies */
+    char good[128], half[128], text[128], empty[128], mutated[128];
+    path_in(good, sizeof good, "good.h5");
+    path_in(half, sizeof half, "half.h5");
+    path_in(text, sizeof text, "text.h5");
+    path_in(empty, sizeof empty, "empty.h5");
+    path_in(mutated, sizeof mutated, "mutated.h5");
+    CHECK_OK(sph_write_snapshot(sim, good));
+    size_t len = 0;
+    char *bytes = slurp(good, &len);
+    CHECK(bytes != NULL && len > 1000);
+    CHECK(copy_prefix(good, half, len / 2) == 0);
+    expect_read_failure(half, "truncated", 0);
+    FILE *fp = fopen(text, "w");
+    fputs("this is not an HDF5 file\n", fp);
+    fclose(fp);
+    expect_read_failure(text, "not HDF5", 0);
+    rc = sph_read_snapshot(text, &s);
+    CHECK(rc == SPH_ERR_FORMAT);
+    sph_sim_destroy(&s);
+    fp = fopen(empty, "w");
+    fclose(fp);
+    expect_read_failure(empty, "empty", 0);
+
+    /* mutated bytes: an error or a valid simulation, never a crash */
+    if (bytes) {
+        unsigned seed = 12345u;
+        int read_ok = 0;
+        for (int trial = 0; trial < 300; trial++) {
+            char *copy = malloc(len);
+            memcpy(copy, bytes, len);
+            int flips = 1 + trial % 4;
+            for (int k = 0; k < flips; k++) {
+                seed = seed * 1103515245u + 12345u;
+                size_t at = (seed >> 8) % len;
+                seed = seed * 1103515245u + 12345u;
+                copy[at] ^= (char)(1u << ((seed >> 16) % 8));
+            }
+            fp = fopen(mutated, "wb");
+            fwrite(copy, 1, len, fp);
+            fclose(fp);
+            free(copy);
+            s = NULL;
+            long ids = h5_ids();
+            rc = sph_read_snapshot(mutated, &s);
+            CHECK(s != NULL);
+            CHECK_MSG(h5_ids() == ids, "mutation %d: %ld HDF5 identifiers leaked (rc %d: %s)",
+                      trial, h5_ids() - ids, rc, sph_last_error(s));
+            if (rc == SPH_OK) {
+                read_ok++;
+                sph_step(s, 2); /* must not crash either */
+            }
+            sph_sim_destroy(&s);
+        }
+        printf("mutated snapshots: %d of 300 still read\n", read_ok);
+    }
+    free(bytes);
+
+    /* a failed overwrite keeps the old snapshot */
+    double t_old = sph_time(sim);
+    char tmp[160];
+    snprintf(tmp, sizeof tmp, "%s.tmp", good);
+    CHECK(mkdir(tmp, 0700) == 0); /* the temporary name is taken: creation fails */
+    CHECK_OK(sph_step(sim, 2));
+    rc = sph_write_snapshot(sim, good);
+    CHECK(rc == SPH_ERR_IO);
+    CHECK(strstr(sph_last_error(sim), good) != NULL);
+    rmdir(tmp);
+    rc = sph_read_snapshot(good, &s);
+    CHECK(rc == SPH_OK);
+    CHECK(s && sph_time(s) == t_old);
+    sph_sim_destroy(&s);
+    /* rename onto a folder fails after the file was written: tmp is removed */
+    char folder[128];
+    path_in(folder, sizeof folder, "folder.h5");
+    CHECK(mkdir(folder, 0700) == 0);
+    char sub[160];
+    snprintf(sub, sizeof sub, "%s/keep", folder);
+    fp = fopen(sub, "w");
+    if (fp)
+        fclose(fp);
+    rc = sph_write_snapshot(sim, folder);
+    CHECK(rc == SPH_ERR_IO);
+    snprintf(tmp, sizeof tmp, "%s.tmp", folder);
+    CHECK(access(tmp, F_OK) != 0);
+    remove(sub);
+    rmdir(folder);
+
+    /* state and argument errors */
+    sph_sim *fresh = NULL;
+    CHECK_OK(sph_sim_create(2, &fresh));
+    rc = sph_write_snapshot(fresh, good);
+    CHECK(rc == SPH_ERR_STATE);
+    CHECK(strstr(sph_last_error(fresh), "sph_init") != NULL);
+    sph_sim_destroy(&fresh);
+    CHECK(sph_write_snapshot(NULL, good) != SPH_OK);
+    CHECK(sph_write_snapshot(sim, NULL) == SPH_ERR_NULL);
+    CHECK(sph_read_snapshot(good, NULL) == SPH_ERR_NULL);
+    rc = sph_read_snapshot(NULL, &s);
+    CHECK(rc == SPH_ERR_NULL && s != NULL);
+    sph_sim_destroy(&s);
+
+    H5E_auto2_t func = NULL;
+    void *data = NULL;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    CHECK(func == counting_printer && data == &h5_print_calls);
+    CHECK_MSG(h5_print_calls == 0, "HDF5 printed %d times", h5_print_calls);
+    H5Eset_auto2(H5E_DEFAULT, (H5E_auto2_t)H5Eprint2, stderr);
+
+    remove(good);
+    remove(half);
+    remove(text);
+    remove(empty);
+    remove(mutated);
+    sph_sim_destroy(&sim);
+}
+
+/* ---- threads ------------------------------------------------------------- */
+
+typedef struct thread_job {
+    sph_sim *sim;
+    char path[128];
+    int failures;
+} thread_job;
+
+static void *thread_main(void *arg)
+{
+    thread_job *job = arg;
+    for (int k = 0; k < 5; k++) {
+        sph_sim *back = NULL;
+        if (sph_write_snapshot(job->sim, job->path) != SPH_OK ||
+            sph_read_snapshot(job->path, &back) != SPH_OK ||
+            sph_time(back) != sph_time(job->sim))
+            job->failures++;
+        sph_sim_destroy(&back);
+        /* a failing read in between */
+        char missing[160];
+        snprintf(missing, sizeof missing, "%s.missing", job->path);
+        if (sph_read_snapshot(missing, &back) != SPH_ERR_IO)
+            job->failures++;
+        sph_sim_destroy(&back);
+        if (sph_step(job->sim, 1) != SPH_OK)
+            job->failures++;
+    }
+    return NULL;
+}
+
+static void test_threads(void)
+{
+    enum { NT = 4 };
+    thread_job jobs[NT];
+    pthread_t th[NT];
+    drop_case dc = {"threads", 2, "leapfrog", 0.01, NULL, 0};
+    for (int t = 0; t < NT; t++) {
+        jobs[t].sim = make_drop(&dc);
+        jobs[t].failures = 0;
+        char base[32];
+        snprintf(base, sizeof base, "thread_%d.h5", t);
+        path_in(jobs[t].path, sizeof jobs[t].path, base);
+    }
+    for (int t = 0; t < NT; t++)
+        CHECK(pthread_create(&th[t], NULL, thread_main, &jobs[t]) == 0);
+    for (int t = 0; t < NT; t++) {
+        pthread_join(th[t], NULL);
+        CHECK_MSG(jobs[t].failures == 0, "thread %d: %d failures", t, jobs[t].failures);
+        remove(jobs[t].path);
+        sph_sim_destroy(&jobs[t].sim);
+    }
+}
+
+int main(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "sph_snapshot_XXXXXX");
+    if (!mkdtemp(tmpdir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    static const drop_case cases[] = {
+        {"leapfrog", 2, "leapfrog", 0.01, NULL, 0},
+        {"midpoint", 2, "midpoint", 0.01, NULL, 0},
+        {"adaptive", 2, "leapfrog", 0.0, NULL, 0},
+        {"midpoint_adaptive", 2, "midpoint", 0.0, NULL, 0},
+        {"periodic_x", 2, "leapfrog", 0.01, "x", 0},
+        {"extras", 2, "midpoint", 0.0, "x", 1},
+        {"line", 1, "leapfrog", 0.01, NULL, 0},
+        {"cube", 3, "midpoint", 0.01, NULL, 0},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+        round_trip(&cases[k]);
+    test_xdmf(2);
+    test_xdmf(1);
+    test_errors();
+    test_threads();
+    if (rmdir(tmpdir) != 0)
+        fprintf(stderr, "note: %s not empty\n", tmpdir);
+    return check_summary();
+}
