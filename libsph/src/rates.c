@@ -26,6 +26,7 @@ typedef struct pass_ctx {
     int cohesive, summation, normalized, continuity, two_step, single_step;
     double kappa, heat_eps_h2;
     double as_eps, as_n, as_inv_wdx;
+    double av_alpha, av_beta, h; int av;
     double min_r2;
     size_t min_i, min_j;
 } pass_ctx;
@@ -52,6 +53,10 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->as_eps = sim->par.artificial_stress;
     c->as_n = sim->par.artificial_stress_n;
     c->as_inv_wdx = sim->as_wdx > 0 ? 1.0 / sim->as_wdx : 0.0;
+    c->av_alpha = sim->par.av_alpha;
+    c->av_beta = sim->par.av_beta;
+    c->av = c->av_alpha > 0 || c->av_beta > 0;
+    c->h = sim->par.h;
     c->min_r2 = HUGE_VAL;
     c->min_i = c->min_j = 0;
 }
@@ -245,6 +250,21 @@ static inline void force_pair(pass_ctx *c, size_t i, size_t j)
             for (int k = 0; k < dim; k++)
                 Tg[k] -= rr * g[k];
         }
+        if (c->av) {
+            /* Monaghan (1992): Pi_ab = (-alpha cbar mu + beta mu^2)/rhobar for
+             * approaching pairs, acting like an extra pressure Pi/2 on both */
+            double ur = 0.0;
+            for (int d = 0; d < dim; d++)
+                ur += du[d] * dx[d];
+            if (ur < 0.0) {
+                double mu = c->h * ur / (r2 + 0.01 * c->h * c->h);
+                double cbar = 0.5 * (pa->cs[i] + pa->cs[j]);
+                double rhobar = 0.5 * (pa->rho[i] + pa->rho[j]);
+                double pi_ab = (-c->av_alpha * cbar * mu + c->av_beta * mu * mu) / rhobar;
+                for (int k = 0; k < dim; k++)
+                    Tg[k] -= pi_ab * g[k];
+            }
+        }
         double tu = 0.0;
         for (int k = 0; k < dim; k++) {
             acc[k] += Tg[k];
@@ -374,6 +394,8 @@ int rates_compute(sph_sim *sim)
         halos_copy(sim, pa->pc);
     if (c.as_eps > 0)
         halos_copy(sim, pa->R);
+    if (c.av)
+        halos_copy(sim, pa->cs);
 
     for (int d = 0; d < dim; d++)
         memset(pa->a[d], 0, no * sizeof(double));

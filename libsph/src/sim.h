@@ -37,6 +37,7 @@ typedef struct sim_params {
     double box_min[3], box_max[3];
     double thermostat_T, thermostat_every, thermostat_until, thermostat_tau;
     double artificial_stress, artificial_stress_n, artificial_stress_dx;
+    double av_alpha, av_beta;    /* Monaghan artificial viscosity          */
     double heat_eps;             /* 0.01 in r^2 + heat_eps h^2             */
     double resort_every;         /* steps between physical re-sorts        */
 } sim_params;

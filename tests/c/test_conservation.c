@@ -16,6 +16,7 @@ typedef struct block_case {
     const char *integrator;
     const char *periodic;
     const char *heat_flux;
+    double av_alpha;       /* Monaghan artificial viscosity (beta = 2 alpha) */
     double energy_bound;   /* bound on max |E(t) - E(0)| / sum m |e|; measured 1e-7..5e-6 */
 } block_case;
 
@@ -54,6 +55,8 @@ static sph_sim *make_block(const block_case *bc)
     CHECK_OK(sph_set_param(sim, "kappa", 5.0));
     CHECK_OK(sph_set_param(sim, "dt", 0.005));
     CHECK_OK(sph_set_option(sim, "integrator", bc->integrator));
+    CHECK_OK(sph_set_param(sim, "av_alpha", bc->av_alpha));
+    CHECK_OK(sph_set_param(sim, "av_beta", 2.0 * bc->av_alpha));
     CHECK_OK(sph_set_option(sim, "heat_flux", bc->heat_flux));
     CHECK_OK(sph_set_option(sim, "periodic", bc->periodic));
     for (int d = 0; d < dim; d++) {
@@ -99,9 +102,9 @@ static void run(const block_case *bc, long steps)
             max_dp = fmax(max_dp, fabs(d.momentum[k] - d0.momentum[k]) / pscale);
         max_dE = fmax(max_dE, fabs(d.total - d0.total) / escale);
     }
-    printf("dim %d %-9s periodic %-4s heat %-11s N %4zu steps %ld: |dP|/sum m|u| = %.2e, "
+    printf("av %.0f dim %d %-9s periodic %-4s heat %-11s N %4zu steps %ld: |dP|/sum m|u| = %.2e, "
            "|dE|/sum m|e| = %.2e, dL_z = %.3e (L_z0 %.3e)\n",
-           bc->dim, bc->integrator, bc->periodic, bc->heat_flux, n, steps, max_dp, max_dE,
+           bc->av_alpha, bc->dim, bc->integrator, bc->periodic, bc->heat_flux, n, steps, max_dp, max_dE,
            d.angular_momentum[2] - d0.angular_momentum[2], d0.angular_momentum[2]);
     CHECK_MSG(max_dp < 1e-12, "momentum drift %.3e", max_dp);
     CHECK_MSG(max_dE < bc->energy_bound, "energy drift %.3e above the bound %.1e", max_dE,
@@ -115,13 +118,15 @@ static void run(const block_case *bc, long steps)
 int main(void)
 {
     const block_case cases[] = {
-        {1, 24, "leapfrog", "none", "single_step", 2e-5},
-        {2, 10, "leapfrog", "none", "single_step", 2e-5},
-        {2, 10, "midpoint", "none", "single_step", 2e-5},
-        {2, 10, "leapfrog", "none", "two_step", 2e-5},
-        {2, 10, "leapfrog", "xy", "single_step", 2e-5},
-        {3, 5, "leapfrog", "none", "single_step", 2e-5},
-        {3, 5, "midpoint", "xyz", "two_step", 2e-5},
+        {1, 24, "leapfrog", "none", "single_step", 0, 2e-5},
+        {2, 10, "leapfrog", "none", "single_step", 0, 2e-5},
+        {2, 10, "midpoint", "none", "single_step", 0, 2e-5},
+        {2, 10, "leapfrog", "none", "two_step", 0, 2e-5},
+        {2, 10, "leapfrog", "xy", "single_step", 0, 2e-5},
+        {3, 5, "leapfrog", "none", "single_step", 0, 2e-5},
+        {3, 5, "midpoint", "xyz", "two_step", 0, 2e-5},
+        {2, 10, "leapfrog", "none", "single_step", 1.0, 2e-5},
+        {3, 5, "leapfrog", "xyz", "none", 1.0, 2e-5},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
         run(&cases[k], 400);
