@@ -4,9 +4,9 @@
  *   - round trip: a 2D vdW drop stepped 20 steps, written, read back: every
  *     field, parameter, option, the kernel, EOS, time, step and dt equal bit
  *     for bit; then both stepped 30 more steps stay bit-identical (leapfrog,
- *     midpoint, adaptive step, periodic x, and a variant with thermostat,
- *     two-step heat flux, normalised density, artificial stress and frequent
- *     re-sorts); 1D and 3D round trips too;
+ *     midpoint, adaptive step, periodic x, and variants with thermostat,
+ *     two-step heat flux, summation / normalised density, artificial stress,
+ *     gravity and frequent re-sorts); 1D and 3D round trips too;
  *   - XDMF over 3 snapshots (2D and 1D): a temporal collection with 3 grids
  *     at the right times, relative paths;
  *   - errors: unwritable folder, missing file, truncated and non-HDF5 files,
@@ -21,11 +21,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <hdf5.h>
 #include "check.h"
 #include "sph/sph.h"
-
 
 static char tmpdir[64];
 
@@ -40,7 +40,9 @@ typedef struct drop_case {
     const char *integrator;
     double dt;
     const char *periodic;
-    int extras; /* thermostat, two-step heat, normalised density, ... */
+    int extras; /* 1: thermostat, two-step heat, summation density, artificial
+                   stress, gravity, frequent re-sorts; 2: the same with the
+                   normalised density */
 } drop_case;
 
 /* A square (cubic) lattice, dx = 0.75 (2D), with a shear flow and a
@@ -94,7 +96,7 @@ static sph_sim *make_drop(const drop_case *dc)
         CHECK_OK(sph_set_param(sim, "thermostat_every", 3));
         CHECK_OK(sph_set_param(sim, "thermostat_tau", 0.05));
         CHECK_OK(sph_set_option(sim, "heat_flux", "two_step"));
-        CHECK_OK(sph_set_option(sim, "density", "normalized"));
+        CHECK_OK(sph_set_option(sim, "density", dc->extras == 2 ? "normalized" : "summation"));
         CHECK_OK(sph_set_param(sim, "artificial_stress", 0.2));
         CHECK_OK(sph_set_param(sim, "resort_every", 7));
         CHECK_OK(sph_set_param(sim, "g_y", -0.01));
@@ -387,6 +389,68 @@ static void expect_read_failure(const char *path, const char *what, int allow_ok
     sph_sim_destroy(&s);
 }
 
+/* Mutated bytes: each read gives an error or a valid simulation, never a
+ * crash or a leaked identifier.  Runs in a child process, so a crash inside
+ * HDF5 is reported rather than fatal, and so that what HDF5 1.10 leaks on
+ * some corrupt object headers (it then prints "infinite loop closing
+ * library" at exit) stays out of this process: the child leaves by _exit. */
+static void test_mutations(const char *bytes, size_t len, const char *mutated)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        CHECK_MSG(0, "fork failed");
+        return;
+    }
+    if (pid == 0) {
+        int failures = 0, read_ok = 0;
+        unsigned seed = 12345u;
+        char *copy = malloc(len);
+        for (int trial = 0; trial < 400 && copy; trial++) {
+            memcpy(copy, bytes, len);
+            int flips = 1 + trial % 4;
+            for (int k = 0; k < flips; k++) {
+                seed = seed * 1103515245u + 12345u;
+                size_t at = (seed >> 8) % len;
+                seed = seed * 1103515245u + 12345u;
+                copy[at] ^= (char)(1u << ((seed >> 16) % 8));
+            }
+            FILE *fp = fopen(mutated, "wb");
+            if (!fp || fwrite(copy, 1, len, fp) != len) {
+                failures++;
+                if (fp)
+                    fclose(fp);
+                continue;
+            }
+            fclose(fp);
+            sph_sim *s = NULL;
+            long ids = h5_ids();
+            int rc = sph_read_snapshot(mutated, &s);
+            if (!s || h5_ids() != ids ||
+                (rc != SPH_OK && rc != SPH_ERR_IO && rc != SPH_ERR_FORMAT &&
+                 rc != SPH_ERR_UNKNOWN_KERNEL && rc != SPH_ERR_UNKNOWN_EOS)) {
+                fprintf(stderr, "FAIL mutation %d: rc %d, handle %p, %ld ids leaked: %s\n",
+                        trial, rc, (void *)s, h5_ids() - ids, sph_last_error(s));
+                failures++;
+            }
+            if (rc == SPH_OK) {
+                read_ok++;
+                sph_step(s, 2); /* must not crash either */
+            }
+            sph_sim_destroy(&s);
+        }
+        free(copy);
+        printf("mutated snapshots: %d of 400 still read\n", read_ok);
+        fflush(NULL);
+        _exit(failures ? 1 : 0);
+    }
+    int status = 0;
+    CHECK(waitpid(pid, &status, 0) == pid);
+    CHECK_MSG(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+              "mutation child: %s %d", WIFSIGNALED(status) ? "signal" : "exit status",
+              WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+}
+
 static void test_errors(void)
 {
     /* the caller's HDF5 printing setting survives, and is never used */
@@ -429,6 +493,12 @@ static void test_errors(void)
     size_t len = 0;
     char *bytes = slurp(good, &len);
     CHECK(bytes != NULL && len > 1000);
+    /* the same state gives the same bytes */
+    CHECK_OK(sph_write_snapshot(sim, half));
+    size_t len2 = 0;
+    char *bytes2 = slurp(half, &len2);
+    CHECK(bytes && bytes2 && len2 == len && memcmp(bytes, bytes2, len) == 0);
+    free(bytes2);
     CHECK(copy_prefix(good, half, len / 2) == 0);
     expect_read_failure(half, "truncated", 0);
     FILE *fp = fopen(text, "w");
@@ -442,38 +512,8 @@ static void test_errors(void)
     fclose(fp);
     expect_read_failure(empty, "empty", 0);
 
-    /* mutated bytes: an error or a valid simulation, never a crash */
-    if (bytes) {
-        unsigned seed = 12345u;
-        int read_ok = 0;
-        for (int trial = 0; trial < 300; trial++) {
-            char *copy = malloc(len);
-            memcpy(copy, bytes, len);
-            int flips = 1 + trial % 4;
-            for (int k = 0; k < flips; k++) {
-                seed = seed * 1103515245u + 12345u;
-                size_t at = (seed >> 8) % len;
-                seed = seed * 1103515245u + 12345u;
-                copy[at] ^= (char)(1u << ((seed >> 16) % 8));
-            }
-            fp = fopen(mutated, "wb");
-            fwrite(copy, 1, len, fp);
-            fclose(fp);
-            free(copy);
-            s = NULL;
-            long ids = h5_ids();
-            rc = sph_read_snapshot(mutated, &s);
-            CHECK(s != NULL);
-            CHECK_MSG(h5_ids() == ids, "mutation %d: %ld HDF5 identifiers leaked (rc %d: %s)",
-                      trial, h5_ids() - ids, rc, sph_last_error(s));
-            if (rc == SPH_OK) {
-                read_ok++;
-                sph_step(s, 2); /* must not crash either */
-            }
-            sph_sim_destroy(&s);
-        }
-        printf("mutated snapshots: %d of 300 still read\n", read_ok);
-    }
+    if (bytes)
+        test_mutations(bytes, len, mutated);
     free(bytes);
 
     /* a failed overwrite keeps the old snapshot */
@@ -602,6 +642,7 @@ int main(void)
         {"midpoint_adaptive", 2, "midpoint", 0.0, NULL, 0},
         {"periodic_x", 2, "leapfrog", 0.01, "x", 0},
         {"extras", 2, "midpoint", 0.0, "x", 1},
+        {"normalized", 2, "leapfrog", 0.005, "x", 2},
         {"line", 1, "leapfrog", 0.01, NULL, 0},
         {"cube", 3, "midpoint", 0.01, NULL, 0},
     };

@@ -127,6 +127,22 @@ int h5u_exists(hid_t loc, const char *name)
     return info.type == H5L_TYPE_HARD ? 1 : 0;
 }
 
+hid_t h5u_create_group(hid_t loc, const char *name, char *why, size_t whylen)
+{
+    hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+    if (gcpl < 0 || H5Pset_obj_track_times(gcpl, 0) < 0) {
+        hdf5_fail(why, whylen, "creating group", name);
+        if (gcpl >= 0)
+            H5Pclose(gcpl);
+        return H5I_INVALID_HID;
+    }
+    hid_t g = H5Gcreate2(loc, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
+    if (g < 0)
+        hdf5_fail(why, whylen, "creating group", name);
+    H5Pclose(gcpl);
+    return g;
+}
+
 hid_t h5u_open_group(hid_t loc, const char *name, char *why, size_t whylen)
 {
     int e = h5u_exists(loc, name);
@@ -178,13 +194,13 @@ int h5u_write_attr_string(hid_t obj, const char *name, const char *value,
     hid_t type = H5Tcopy(H5T_C_S1);
     if (type < 0)
         return hdf5_fail(why, whylen, "creating string type for", name);
+    /* variable-length UTF-8: h5py and friends read it as str, not bytes */
     int rc = H5U_OK;
-    if (H5Tset_size(type, strlen(value) + 1) < 0 ||
-        H5Tset_strpad(type, H5T_STR_NULLTERM) < 0 ||
+    if (H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_strpad(type, H5T_STR_NULLTERM) < 0 ||
         H5Tset_cset(type, H5T_CSET_UTF8) < 0)
         rc = hdf5_fail(why, whylen, "creating string type for", name);
     else
-        rc = write_attr(obj, name, type, type, value, why, whylen);
+        rc = write_attr(obj, name, type, type, &value, why, whylen);
     H5Tclose(type);
     return rc;
 }
@@ -225,12 +241,12 @@ static hid_t open_scalar_attr(hid_t obj, const char *name, H5T_class_t *cls,
     }
     hid_t space = H5Aget_space(attr);
     hssize_t np = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+    if (np < 0)
+        *status = hdf5_fail(why, whylen, "reading the dataspace of attribute", name);
     if (space >= 0)
         H5Sclose(space);
     if (np != 1) {
-        if (np < 0)
-            *status = hdf5_fail(why, whylen, "reading the dataspace of attribute", name);
-        else {
+        if (np >= 0) {
             set_why(why, whylen, "attribute '%s' holds %lld values, expected one", name,
                     (long long)np);
             *status = H5U_ESHAPE;
@@ -430,13 +446,18 @@ static int write_dataset(hid_t loc, const char *name, size_t n, size_t ncols,
     }
     hsize_t dims[2] = {(hsize_t)n, (hsize_t)ncols};
     int rc = H5U_OK;
-    hid_t dset = H5I_INVALID_HID;
+    hid_t dset = H5I_INVALID_HID, dcpl = H5I_INVALID_HID;
     hid_t space = H5Screate_simple(ncols ? 2 : 1, dims, NULL);
     if (space < 0) {
         rc = hdf5_fail(why, whylen, "creating dataspace for dataset", name);
         goto done;
     }
-    dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (dcpl < 0 || H5Pset_obj_track_times(dcpl, 0) < 0) {
+        rc = hdf5_fail(why, whylen, "creating dataset", name);
+        goto done;
+    }
+    dset = H5Dcreate2(loc, name, ftype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
     if (dset < 0) {
         rc = hdf5_fail(why, whylen, "creating dataset", name);
         goto done;
@@ -446,6 +467,8 @@ static int write_dataset(hid_t loc, const char *name, size_t n, size_t ncols,
 done:
     if (dset >= 0 && H5Dclose(dset) < 0 && rc == H5U_OK)
         rc = hdf5_fail(why, whylen, "closing dataset", name);
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
     if (space >= 0)
         H5Sclose(space);
     return rc;
@@ -531,8 +554,12 @@ hid_t h5u_open_dataset_checked(hid_t loc, const char *name, size_t n, size_t nco
         goto fail;
     }
     ftype = H5Dget_type(dset);
-    H5T_class_t cls = ftype >= 0 ? H5Tget_class(ftype) : H5T_NO_CLASS;
-    size_t tsize = ftype >= 0 ? H5Tget_size(ftype) : 0;
+    if (ftype < 0) {
+        st = hdf5_fail(why, whylen, "reading the type of dataset", name);
+        goto fail;
+    }
+    H5T_class_t cls = H5Tget_class(ftype);
+    size_t tsize = cls == H5T_NO_CLASS ? 0 : H5Tget_size(ftype);
     if (cls == H5T_NO_CLASS || tsize == 0) {
         st = hdf5_fail(why, whylen, "reading the type of dataset", name);
         goto fail;
@@ -544,7 +571,11 @@ hid_t h5u_open_dataset_checked(hid_t loc, const char *name, size_t n, size_t nco
         goto fail;
     }
     space = H5Dget_space(dset);
-    int rank = space >= 0 ? H5Sget_simple_extent_ndims(space) : -1;
+    if (space < 0) {
+        st = hdf5_fail(why, whylen, "reading the dataspace of dataset", name);
+        goto fail;
+    }
+    int rank = H5Sget_simple_extent_ndims(space);
     if (rank < 0) {
         st = hdf5_fail(why, whylen, "reading the dataspace of dataset", name);
         goto fail;

@@ -62,6 +62,10 @@ void h5u_error_text(char *buf, size_t len);
  * gracefully on file systems without lock support).  Close with H5Pclose. */
 hid_t h5u_fapl(void);
 
+/* Create group name in loc without modification times, so that the same
+ * state always gives the same bytes (< 0 on failure, reason in why). */
+hid_t h5u_create_group(hid_t loc, const char *name, char *why, size_t whylen);
+
 /* 1 if loc has a hard link called name (a single path component), 0 if
  * not; < 0 on an HDF5 failure. */
 int h5u_exists(hid_t loc, const char *name);

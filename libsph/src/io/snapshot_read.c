@@ -82,14 +82,15 @@ static int open_file(reader *r)
     if (is == 0)
         return rfail(r, SPH_ERR_FORMAT, "not an HDF5 file");
     hid_t fapl = h5u_fapl();
-    if (fapl >= 0) {
+    if (fapl >= 0)
         r->file = H5Fopen(r->path, H5F_ACC_RDONLY, fapl);
+    if (r->file < 0)
+        h5u_error_text(r->why, sizeof r->why); /* before H5Pclose clears the stack */
+    if (fapl >= 0)
         H5Pclose(fapl);
-    }
     if (r->file < 0) {
         /* readable and HDF5-signed, yet HDF5 cannot open it: damaged
          * (typically truncated) */
-        h5u_error_text(r->why, sizeof r->why);
         return rfail(r, SPH_ERR_FORMAT, "damaged HDF5 file: %s", r->why);
     }
     if (H5Fget_filesize(r->file, &r->file_size) < 0) {
@@ -432,9 +433,21 @@ static int load(reader *r, sph_sim **out)
     s->step = h.step;
     s->min_pair_distance = h.min_pair_distance;
     char lib[SPH_ERRMSG_LEN];
-    if ((rc = sim_prepare(s)) || (rc = eos_update(s))) {
+    if ((rc = sim_prepare(s))) {
         snprintf(lib, sizeof lib, "%s", sph_last_error(s));
-        rfail(r, rc, "restoring the state: %s", lib);
+        rfail(r, rc, "restoring the set-up: %s", lib);
+        goto done;
+    }
+    /* densities within the EOS's range before the EOS sees them */
+    if (state_check(s, 0)) {
+        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
+        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected: %s", lib);
+        goto done;
+    }
+    /* the writer only ever stores states the EOS accepted */
+    if (eos_update(s)) {
+        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
+        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected by the EOS: %s", lib);
         goto done;
     }
     if (state_check(s, 1)) {

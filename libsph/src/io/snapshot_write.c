@@ -58,12 +58,10 @@ static int write_header(writer *w)
 {
     const sph_sim *sim = w->sim;
     int rc = H5U_OK;
-    hid_t g = H5Gcreate2(w->file, SNAP_HEADER, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t g = h5u_create_group(w->file, SNAP_HEADER, w->why, sizeof w->why);
     hid_t go = H5I_INVALID_HID;
-    if (g < 0) {
-        h5u_error_text(w->why, sizeof w->why);
+    if (g < 0)
         return H5U_EHDF5;
-    }
     if ((rc = h5u_write_attr_string(g, "libsph_version", sph_version_string(), w->why,
                                     sizeof w->why)) ||
         (rc = h5u_write_attr_long(g, "format_version", SNAP_FORMAT_VERSION, w->why,
@@ -79,9 +77,8 @@ static int write_header(writer *w)
                                     sizeof w->why)) ||
         (rc = h5u_write_attr_string(g, "eos", sph_eos_name(sim), w->why, sizeof w->why)))
         goto done;
-    go = H5Gcreate2(g, SNAP_OPTIONS, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    go = h5u_create_group(g, SNAP_OPTIONS, w->why, sizeof w->why);
     if (go < 0) {
-        h5u_error_text(w->why, sizeof w->why);
         rc = H5U_EHDF5;
         goto done;
     }
@@ -109,11 +106,9 @@ static int write_parameters(writer *w)
 {
     const sph_sim *sim = w->sim;
     int rc = H5U_OK;
-    hid_t g = H5Gcreate2(w->file, SNAP_PARAMETERS, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) {
-        h5u_error_text(w->why, sizeof w->why);
+    hid_t g = h5u_create_group(w->file, SNAP_PARAMETERS, w->why, sizeof w->why);
+    if (g < 0)
         return H5U_EHDF5;
-    }
     for (size_t k = 0; sph_param_key(sim, k); k++) {
         const char *key = sph_param_key(sim, k);
         double v = 0.0;
@@ -135,11 +130,9 @@ static int write_particles(writer *w, double *buf)
     const sph_sim *sim = w->sim;
     size_t n = sim->n_owned;
     int rc = H5U_OK;
-    hid_t g = H5Gcreate2(w->file, SNAP_PARTICLES, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) {
-        h5u_error_text(w->why, sizeof w->why);
+    hid_t g = h5u_create_group(w->file, SNAP_PARTICLES, w->why, sizeof w->why);
+    if (g < 0)
         return H5U_EHDF5;
-    }
     for (size_t f = 0; f < sph_field_count(); f++) {
         const sph_field_info *info = sph_field_at(f);
         int vector = info->components == 0;
@@ -166,11 +159,9 @@ static int write_particles(writer *w, double *buf)
     if (rc || sim->dim != 1)
         return rc;
     /* 1D: zeros for the Y and Z of the XDMF geometry (see xdmf.c) */
-    g = H5Gcreate2(w->file, SNAP_XDMF, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) {
-        h5u_error_text(w->why, sizeof w->why);
+    g = h5u_create_group(w->file, SNAP_XDMF, w->why, sizeof w->why);
+    if (g < 0)
         return H5U_EHDF5;
-    }
     memset(buf, 0, n * sizeof *buf);
     rc = h5u_write_dataset_double(g, SNAP_XDMF_ZEROS, n, 0, buf, w->why, sizeof w->why);
     H5Gclose(g);
@@ -183,11 +174,9 @@ static int write_state(writer *w, double *buf)
     const particle_arrays *pa = &sim->pa;
     size_t n = sim->n_owned, dim = (size_t)sim->dim;
     int rc = H5U_OK;
-    hid_t g = H5Gcreate2(w->file, SNAP_STATE, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) {
-        h5u_error_text(w->why, sizeof w->why);
+    hid_t g = h5u_create_group(w->file, SNAP_STATE, w->why, sizeof w->why);
+    if (g < 0)
         return H5U_EHDF5;
-    }
     struct {
         const char *name;
         double *const *comp;
@@ -273,12 +262,18 @@ SPH_API int sph_write_snapshot(const sph_sim *sim, const char *path)
     h5u_lock(&guard);
 
     hid_t fapl = h5u_fapl();
-    if (fapl >= 0)
-        w.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    /* no modification times (root group included): the same state always
+     * gives the same bytes */
+    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+    if (fapl >= 0 && fcpl >= 0 && H5Pset_obj_track_times(fcpl, 0) >= 0)
+        w.file = H5Fcreate(tmp, H5F_ACC_TRUNC, fcpl, fapl);
+    if (w.file < 0)
+        h5u_error_text(w.why, sizeof w.why); /* before H5Pclose clears the stack */
+    if (fcpl >= 0)
+        H5Pclose(fcpl);
     if (fapl >= 0)
         H5Pclose(fapl);
     if (w.file < 0) {
-        h5u_error_text(w.why, sizeof w.why);
         stage = "creating";
         rc = SPH_ERR_IO;
         goto done;

@@ -153,12 +153,13 @@ static int write_grid(xdmf_ctx *x, FILE *fp, size_t index, const char *path,
         return xfail(x, SPH_ERR_FORMAT, "snapshot '%s': not an HDF5 file", path);
     }
     hid_t fapl = h5u_fapl();
-    if (fapl >= 0) {
+    if (fapl >= 0)
         file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
+    if (file < 0)
+        h5u_error_text(why, sizeof why); /* before H5Pclose clears the stack */
+    if (fapl >= 0)
         H5Pclose(fapl);
-    }
     if (file < 0) {
-        h5u_error_text(why, sizeof why);
         return xfail(x, SPH_ERR_FORMAT, "snapshot '%s': damaged HDF5 file: %s", path, why);
     }
     long version = 0, dim = 0, n = 0;

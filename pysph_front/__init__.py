@@ -1,0 +1,40 @@
+"""pysph_front: the Python front end of libsph, SPH for van der Waals
+liquid drops.
+
+    import pysph_front as sph
+    with sph.load_case("drop2d", t_end=20.0) as sim:
+        summary = sim.run(out="runs/drop2d")
+
+    with sph.Simulation(2, kernel="hyperbolic", h=1.0, H=2.0) as sim:
+        sim.add_particles(sph.shapes.block([20, 20]), mass=1.0, temperature=0.2)
+        sim.init()
+        sim.step(100)
+        rho = sim.field("density")
+
+Importing checks that the sph.h the extension was compiled with and the
+libsph it runs have the same version.
+"""
+from ._native import ffi as _ffi, lib as _lib, text as _text
+from . import analysis, lattice, shapes, velocity
+from .case import DEFAULT_CASE, find_case, list_cases, read_case
+from .case_build import load_case
+from .errors import (CaseError, CaseKeyError, CaseNotFoundError, CaseSyntaxError,
+                     CaseTypeError, NumericError, ParameterError, ParticleError,
+                     SnapshotIOError, SphError, StateError, TableError, UnstableError)
+from .simulation import Simulation
+from .tables import (binodal, eos_info, eos_names, field_info, field_names, kernel_d2w,
+                     kernel_dw, kernel_info, kernel_support, kernel_w, kernels, option_keys)
+
+__version__ = _text(_lib.sph_version_string())
+#: SPH_VERSION_NUMBER of the sph.h the extension was compiled with
+SPH_VERSION_NUMBER = _lib.SPH_VERSION_NUMBER
+
+__all__ = [
+    "Simulation", "load_case", "read_case", "find_case", "list_cases", "DEFAULT_CASE",
+    "kernels", "kernel_info", "kernel_w", "kernel_dw", "kernel_d2w", "kernel_support",
+    "eos_names", "eos_info", "field_names", "field_info", "option_keys", "binodal",
+    "SphError", "ParameterError", "StateError", "ParticleError", "UnstableError",
+    "NumericError", "SnapshotIOError", "TableError", "CaseError", "CaseKeyError",
+    "CaseNotFoundError", "CaseSyntaxError", "CaseTypeError",
+    "analysis", "lattice", "shapes", "velocity",
+]

@@ -1,0 +1,173 @@
+"""From a case file to a Simulation ready to init: ``load_case``.
+
+    sim = load_case("drop2d", eta=2.0, t_end=10)
+    sim = load_case("cases/drop2d.toml", **{"physics.eta": 2.0})
+
+Every libsph error while applying the case (a value out of range, an
+unknown kernel) is re-raised with the file and line of the key prepended.
+"""
+import numpy as np
+
+from . import lattice as _lattice
+from . import shapes, velocity
+from .case import Case, read_case
+from .errors import STATUS, CaseError, CaseKeyError, SphError
+from .simulation import Simulation
+from .tables import eos_info
+
+# which [particles] keys each shape / velocity field uses
+COMMON = {"lattice", "shape", "dx", "centre", "mass", "temperature", "velocity"}
+SHAPE_KEYS = {"block": {"n"}, "ball": {"radius"}, "two_drops": {"radius", "gap", "offset"}}
+SHAPE_ALIASES = {"disc": "ball", "sphere": "ball", "segment": "ball"}
+VELOCITY_KEYS = {"rest": set(), "uniform": {"u"}, "oscillation": {"mode", "amplitude"},
+                 "approaching": {"speed"}}
+
+
+def _peek(case, overrides, table, key, aliases, default):
+    """A value needed before validation (dim, kernel, eos)."""
+    for k in (f"{table}.{key}", *aliases):
+        if k in overrides:
+            return overrides[k], f"override {k}={overrides[k]!r}"
+    value = case._raw.get(table, {}).get(key, default) if isinstance(case._raw.get(table), dict) \
+        else default
+    return value, case.where(table, key)
+
+
+def _located(where, exc):
+    """The same exception class with the location prepended."""
+    return type(exc)(exc.code, f"{where}: {exc.message}")
+
+
+def lib_keys(dim, kernel, eos):
+    """(param keys, option keys, EOS param keys) of libsph for that set-up."""
+    with Simulation(dim, kernel=kernel, eos=eos) as probe:
+        return probe.param_keys(), probe.option_keys(), list(eos_info(eos)["params"])
+
+
+def load_case(name_or_path=None, **overrides):
+    """A Simulation built from a case file (by name or path; None = the
+    default case), with overrides by key ("eta", "physics.eta", "kernel",
+    ...).  Particles are added; call init() or run() next.  The Case is kept
+    as ``sim.case``."""
+    case = read_case(name_or_path)
+    setup = {}
+    for what, table, key, aliases, default, kind in (
+            ("dim", "domain", "dim", ("dim",), 2, "int"),
+            ("kernel", "kernel", "name", ("kernel",), "hyperbolic", "str"),
+            ("eos", "eos", "name", ("eos",), "vdw", "str")):
+        value, where = _peek(case, overrides, table, key, aliases, default)
+        case._check_type(table, key, value, kind, where)
+        setup[what] = (value, where)
+    try:
+        keys = lib_keys(setup["dim"][0], setup["kernel"][0], setup["eos"][0])
+    except SphError as exc:
+        code = exc.status
+        where = {"SPH_ERR_DIM": setup["dim"][1], "SPH_ERR_UNKNOWN_KERNEL": setup["kernel"][1],
+                 "SPH_ERR_UNKNOWN_EOS": setup["eos"][1]}.get(code, str(case.path))
+        raise _located(where, exc) from None
+    case.validate(keys)
+    for key, value in overrides.items():
+        case.override(key, value, keys)
+    return build(case, keys)
+
+
+def build(case: Case, keys):
+    """The Simulation for a validated case."""
+    dim = case.get("domain", "dim", 2)
+    sim = Simulation(dim, kernel=case.get("kernel", "name", "hyperbolic"),
+                     eos=case.get("eos", "name", "vdw"))
+    try:
+        params, options, _ = keys
+        for table, values in case.tables.items():
+            for key, value in values.items():
+                if key in params or key in options:
+                    try:
+                        sim.set(**{key: value})
+                    except SphError as exc:
+                        raise _located(case.where(table, key), exc) from None
+        pos, vel, mass, temperature = particles(case, dim)
+        try:
+            sim.add_particles(pos, vel, mass=mass, temperature=temperature)
+        except SphError as exc:
+            raise _located(case.where("particles"), exc) from None
+    except BaseException:
+        sim.close()
+        raise
+    sim.case = case
+    return sim
+
+
+def _need(case, key, why):
+    if not case.has("particles", key):
+        raise CaseKeyError(STATUS["SPH_ERR_UNKNOWN_KEY"],
+                           f"{case.where('particles')}: [particles] needs '{key}' ({why})")
+    return case.get("particles", key)
+
+
+def _choice(case, key, default, choices):
+    value = case.get("particles", key, default)
+    if value not in choices:
+        raise CaseError(STATUS["SPH_ERR_OPTION"],
+                        f"{case.where('particles', key)}: [particles] {key} = {value!r}; "
+                        f"choices: {', '.join(choices)}")
+    return value
+
+
+def particles(case, dim):
+    """(pos, vel, mass, temperature) of the case's [particles] table."""
+    shape = _choice(case, "shape", "block", [*SHAPE_KEYS, *SHAPE_ALIASES])
+    shape = SHAPE_ALIASES.get(shape, shape)
+    vel_kind = _choice(case, "velocity", "rest", list(VELOCITY_KEYS))
+    used = COMMON | SHAPE_KEYS[shape] | VELOCITY_KEYS[vel_kind]
+    for key in case.tables["particles"]:
+        if key not in used:
+            raise CaseKeyError(
+                STATUS["SPH_ERR_UNKNOWN_KEY"],
+                f"{case.where('particles', key)}: [particles] {key} is not used with "
+                f"shape = '{shape}' and velocity = '{vel_kind}' (used: {', '.join(sorted(used))})")
+    kind = case.get("particles", "lattice", _lattice.DEFAULT.get(dim))
+    dx = case.get("particles", "dx", 1.0)
+    centre = case.get("particles", "centre")
+    try:
+        labels = None
+        if shape == "block":
+            n = _need(case, "n", "the lattice count per axis of shape 'block'")
+            if len(n) != dim:
+                raise ValueError(f"n must have {dim} entries, got {n}")
+            pos = shapes.block(n, dx, kind, centre)
+        elif shape == "ball":
+            pos = shapes.ball(dim, _need(case, "radius", "shape 'ball'"), dx, kind, centre)
+        else:
+            pos, labels = shapes.two_drops(dim, _need(case, "radius", "shape 'two_drops'"), dx,
+                                           case.get("particles", "gap"),
+                                           case.get("particles", "offset", 0.0), kind)
+            if centre is not None:
+                pos = pos + np.asarray(centre, dtype=np.float64)
+        if vel_kind == "rest":
+            vel = None
+        elif vel_kind == "uniform":
+            vel = velocity.uniform(pos, _need(case, "u", "velocity 'uniform'"))
+        elif vel_kind == "oscillation":
+            vel = velocity.oscillation(pos, case.get("particles", "mode", 2),
+                                       _need(case, "amplitude", "velocity 'oscillation'"))
+        else:
+            if labels is None:
+                raise ValueError("velocity 'approaching' needs shape = 'two_drops'")
+            vel = velocity.approaching(labels, _need(case, "speed", "velocity 'approaching'"), dim)
+    except ValueError as exc:
+        raise CaseError(STATUS["SPH_ERR_OPTION"],
+                        f"{case.where('particles')}: [particles]: {exc}") from None
+    temperature = _need(case, "temperature", "the initial temperature")
+    return pos, vel, case.get("particles", "mass", 1.0), temperature
+
+
+def run_settings(case):
+    """What [run] and [output] say about running: t_end, steps,
+    snapshot_every, out, plots."""
+    return {
+        "t_end": case.get("run", "t_end"),
+        "steps": case.get("run", "steps"),
+        "snapshot_every": case.get("output", "snapshot_every"),
+        "out": case.get("output", "dir", f"runs/{case.name}"),
+        "plots": case.get("output", "plots", True),
+    }

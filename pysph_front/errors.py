@@ -1,0 +1,119 @@
+"""Exceptions: every non-zero libsph status becomes a SphError.
+
+The status codes are libsph's ``enum sph_status`` (read from the compiled
+module, so they cannot drift); the message is ``sph_last_error(sim)``, the
+detail the library wrote (e.g. "parameter 'h' must be > 0, got -1").
+Subclasses group the codes a user would catch separately.
+"""
+from ._native import ffi, lib, text
+
+#: status name -> code, e.g. STATUS["SPH_ERR_RANGE"] == 4
+STATUS = dict(ffi.typeof("enum sph_status").relements)
+#: code -> status name
+STATUS_NAME = {code: name for name, code in STATUS.items()}
+
+
+class SphError(Exception):
+    """A libsph call failed.  ``code`` is the sph_status value, ``message``
+    libsph's detail, ``status`` the code's name (``"SPH_ERR_RANGE"``)."""
+
+    def __init__(self, code, message=""):
+        self.code = code
+        self.status = STATUS_NAME.get(code, f"status {code}")
+        self.message = message or text(lib.sph_strerror(code))
+        super().__init__(self.message)
+
+    def __str__(self):
+        return f"{self.message} [{self.status}]"
+
+
+class ParameterError(SphError, ValueError):
+    """Unknown key, option, kernel, EOS or field, or a value out of range."""
+
+
+class StateError(SphError):
+    """A call not valid now (e.g. adding particles after init, or a closed
+    simulation)."""
+
+
+class ParticleError(SphError, ValueError):
+    """Bad particle input: array dtype/shape, NaN, coincident particles,
+    particles outside a periodic box."""
+
+
+class UnstableError(SphError):
+    """The run blew up; the simulation keeps the last good step."""
+
+
+class NumericError(SphError):
+    """A numerical routine (e.g. the binodal root finder) failed."""
+
+
+class SnapshotIOError(SphError, OSError):
+    """A snapshot or XDMF file could not be written or read, or is not a
+    libsph snapshot."""
+
+
+class TableError(SphError):
+    """An invalid user kernel/EOS table, or one of its functions failed."""
+
+
+class CaseError(SphError, ValueError):
+    """A case file or override is wrong; the message names the file and
+    line.  Subclasses: CaseNotFoundError, CaseSyntaxError, CaseKeyError,
+    CaseTypeError."""
+
+
+class CaseNotFoundError(CaseError, FileNotFoundError):
+    """No case file of that name or path."""
+
+
+class CaseSyntaxError(CaseError):
+    """The case file is not valid TOML."""
+
+
+class CaseKeyError(CaseError, KeyError):
+    """An unknown table or key; the message lists the valid ones."""
+
+
+class CaseTypeError(CaseError, TypeError):
+    """A value of the wrong type (e.g. a string where a number belongs)."""
+
+
+_CLASS_OF = {
+    "SPH_ERR_DIM": ParameterError,
+    "SPH_ERR_UNKNOWN_KEY": ParameterError,
+    "SPH_ERR_RANGE": ParameterError,
+    "SPH_ERR_OPTION": ParameterError,
+    "SPH_ERR_UNKNOWN_KERNEL": ParameterError,
+    "SPH_ERR_UNKNOWN_EOS": ParameterError,
+    "SPH_ERR_UNKNOWN_FIELD": ParameterError,
+    "SPH_ERR_STATE": StateError,
+    "SPH_ERR_PARTICLES": ParticleError,
+    "SPH_ERR_SIZE": ParticleError,
+    "SPH_ERR_DOMAIN": ParticleError,
+    "SPH_ERR_UNSTABLE": UnstableError,
+    "SPH_ERR_NUMERIC": NumericError,
+    "SPH_ERR_IO": SnapshotIOError,
+    "SPH_ERR_FORMAT": SnapshotIOError,
+    "SPH_ERR_TABLE": TableError,
+    "SPH_ERR_CALLBACK": TableError,
+}
+
+
+def error_class(code):
+    """The exception class for a status code."""
+    return _CLASS_OF.get(STATUS_NAME.get(code), SphError)
+
+
+def make_error(code, message=""):
+    return error_class(code)(code, message)
+
+
+def check(code, sim=None):
+    """Raise the matching SphError if code != SPH_OK; the message is
+    sph_last_error(sim) (or sph_strerror(code) when there is none)."""
+    if code == lib.SPH_OK:
+        return
+    message = text(lib.sph_last_error(sim)) if sim is not None else ""
+    raise make_error(code, message)

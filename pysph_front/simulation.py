@@ -1,0 +1,349 @@
+"""Simulation: one libsph simulation (an ``sph_sim *``) as a Python object.
+
+    with Simulation(2, kernel="hyperbolic", h=1.0, H=2.0, eta=1.0) as sim:
+        sim.add_particles(pos, mass=1.0, temperature=0.2)
+        sim.init()
+        sim.step(100)
+        rho = sim.field("density")
+
+Arrays handed to libsph are checked (real dtype, shape) and converted to
+C-contiguous float64 copies where needed, so a strided or integer array is
+never misread; arrays handed back are new numpy arrays owned by Python.
+"""
+import numbers
+import os
+
+import numpy as np
+
+from ._native import ffi, lib, text
+from .errors import STATUS, ParticleError, check, make_error
+
+_OK = 0
+
+
+def _float_array(x, what):
+    """x as a C-contiguous float64 array (a copy unless it already is one)."""
+    try:
+        a = np.asarray(x)
+    except ValueError as exc:  # ragged nested lists
+        raise ParticleError(STATUS["SPH_ERR_PARTICLES"],
+                            f"{what} is not a regular array: {exc}") from None
+    if a.dtype.kind not in "fiu":
+        raise ParticleError(STATUS["SPH_ERR_PARTICLES"],
+                            f"{what} must be a real numeric array, got dtype {a.dtype}")
+    if a.ndim == 0:       # ascontiguousarray would make it 1-d
+        return a.astype(np.float64)
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _per_particle(x, n, what):
+    """A scalar broadcast to n values, or an array of n values."""
+    a = _float_array(x, what)
+    if a.ndim == 0:
+        return np.full(n, float(a))
+    if a.shape != (n,):
+        raise ParticleError(STATUS["SPH_ERR_PARTICLES"],
+                            f"{what} must be a scalar or have shape ({n},), got {a.shape}")
+    return a
+
+
+def _ptr(a):
+    return ffi.cast("double *", ffi.from_buffer(a)) if a.size else ffi.NULL
+
+
+class Simulation:
+    """A libsph simulation in ``dim`` dimensions.
+
+    kernel, eos: registry names (see ``kernels()``, ``eos_names()``).
+    params: parameter and option keys (CASES.md vocabulary), as in ``set``.
+    """
+
+    def __init__(self, dim, kernel="hyperbolic", eos="vdw", **params):
+        if isinstance(dim, bool) or not isinstance(dim, numbers.Integral):
+            raise make_error(STATUS["SPH_ERR_DIM"], f"dim must be 1, 2 or 3, got {dim!r}")
+        self._pp = None
+        pp = ffi.new("sph_sim **")
+        rc = lib.sph_sim_create(int(dim), pp)
+        self._adopt(pp, rc, initialised=False)
+        try:
+            self.set(kernel=kernel, eos=eos, **params)
+        except BaseException:
+            self.close()
+            raise
+
+    def _adopt(self, pp, rc, initialised):
+        """Take ownership of *pp; on failure raise with its message and
+        destroy it (a failed create/read still hands back a handle)."""
+        if rc != _OK:
+            message = text(lib.sph_last_error(pp[0])) if pp[0] != ffi.NULL else ""
+            lib.sph_sim_destroy(pp)
+            raise make_error(rc, message)
+        self._pp = pp
+        self._initialised = initialised
+        self.case = None          # set by load_case: the Case it came from
+
+    @classmethod
+    def read(cls, path):
+        """A simulation restored from a snapshot, ready to step."""
+        self = cls.__new__(cls)
+        self._pp = None
+        pp = ffi.new("sph_sim **")
+        rc = lib.sph_read_snapshot(os.fsencode(path), pp)
+        self._adopt(pp, rc, initialised=True)
+        return self
+
+    # ---- life cycle ------------------------------------------------------
+    def close(self):
+        """Free the C simulation (idempotent)."""
+        pp, self._pp = getattr(self, "_pp", None), None
+        if pp is not None:
+            lib.sph_sim_destroy(pp)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+    @property
+    def closed(self):
+        return self._pp is None
+
+    @property
+    def _sim(self):
+        if self._pp is None:
+            raise make_error(STATUS["SPH_ERR_STATE"], "this Simulation is closed")
+        return self._pp[0]
+
+    def _check(self, rc):
+        if rc != _OK:
+            check(rc, self._sim)
+
+    def __repr__(self):
+        if self.closed:
+            return "<Simulation (closed)>"
+        return (f"<Simulation dim={self.dim} n={self.n} kernel={self.kernel} "
+                f"eos={self.eos} t={self.time:.6g} step={self.step_count}>")
+
+    # ---- configuration ---------------------------------------------------
+    def set(self, **params):
+        """Set parameters and options by key: strings are options
+        (``density="summation"``), numbers parameters (``h=1.0``);
+        ``kernel=`` and ``eos=`` select tables (first, so EOS parameters
+        given in the same call apply to the new EOS).  Returns self."""
+        if "kernel" in params:
+            self._check(lib.sph_set_kernel(self._sim, str(params.pop("kernel")).encode()))
+        if "eos" in params:
+            self._check(lib.sph_set_eos(self._sim, str(params.pop("eos")).encode()))
+        for key, value in params.items():
+            if isinstance(value, str):
+                self.option(key, value)
+            elif isinstance(value, numbers.Real) and not isinstance(value, bool):
+                self._check(lib.sph_set_param(self._sim, key.encode(), float(value)))
+            else:
+                raise make_error(STATUS["SPH_ERR_RANGE"],
+                                 f"'{key}' must be a number (parameter) or a string "
+                                 f"(option), got {value!r}")
+        return self
+
+    def option(self, key, value):
+        """Set option ``key`` to the choice ``value`` (a string)."""
+        self._check(lib.sph_set_option(self._sim, key.encode(), str(value).encode()))
+        return self
+
+    def get(self, key):
+        """The value of parameter ``key`` (a float) or option ``key`` (a str)."""
+        if key in self.option_keys():
+            buf = ffi.new("char[]", 256)
+            self._check(lib.sph_get_option(self._sim, key.encode(), buf, 256))
+            return text(buf)
+        value = ffi.new("double *")
+        self._check(lib.sph_get_param(self._sim, key.encode(), value))
+        return value[0]
+
+    def param_keys(self):
+        """Parameter keys, including the selected EOS's own."""
+        keys, i = [], 0
+        while (p := lib.sph_param_key(self._sim, i)) != ffi.NULL:
+            keys.append(text(p))
+            i += 1
+        return keys
+
+    @staticmethod
+    def option_keys():
+        """Option keys."""
+        keys, i = [], 0
+        while (p := lib.sph_option_key(i)) != ffi.NULL:
+            keys.append(text(p))
+            i += 1
+        return keys
+
+    def param_info(self, key):
+        """(lo, hi, default, description) of parameter ``key``."""
+        lo, hi, de = ffi.new("double *"), ffi.new("double *"), ffi.new("double *")
+        desc = ffi.new("const char **")
+        self._check(lib.sph_param_info(self._sim, key.encode(), lo, hi, de, desc))
+        return lo[0], hi[0], de[0], text(desc[0])
+
+    def params(self):
+        """Every parameter and option with its current value."""
+        out = {k: self.get(k) for k in self.param_keys()}
+        out.update({k: self.get(k) for k in self.option_keys()})
+        return out
+
+    @property
+    def kernel(self):
+        return text(lib.sph_kernel_name(self._sim))
+
+    @property
+    def eos(self):
+        return text(lib.sph_eos_name(self._sim))
+
+    # ---- particles -------------------------------------------------------
+    def add_particles(self, pos, vel=None, mass=1.0, temperature=None):
+        """Append particles: pos (n x dim; (n,) allowed in 1D), vel (same
+        shape, None for rest), mass and temperature (scalars or n values).
+        Only before init()."""
+        if temperature is None:
+            raise ParticleError(STATUS["SPH_ERR_PARTICLES"],
+                                "add_particles needs temperature= (a scalar or one per particle)")
+        dim = self.dim
+        pos = self._vectors(pos, None, "pos")
+        n = pos.shape[0]
+        vel = None if vel is None else self._vectors(vel, n, "vel")
+        mass = _per_particle(mass, n, "mass")
+        temperature = _per_particle(temperature, n, "temperature")
+        if n == 0:
+            return self
+        assert pos.shape == (n, dim)
+        self._check(lib.sph_add_particles(self._sim, n, _ptr(pos),
+                                          ffi.NULL if vel is None else _ptr(vel),
+                                          _ptr(mass), _ptr(temperature)))
+        return self
+
+    def _vectors(self, x, n, what):
+        a = _float_array(x, what)
+        dim = self.dim
+        if dim == 1 and a.ndim == 1:
+            a = a.reshape(-1, 1)
+        if a.ndim != 2 or a.shape[1] != dim or (n is not None and a.shape[0] != n):
+            want = f"({'n' if n is None else n}, {dim})"
+            raise ParticleError(STATUS["SPH_ERR_PARTICLES"],
+                                f"{what} must have shape {want}, got {a.shape}")
+        return a
+
+    @property
+    def n(self):
+        """Number of particles."""
+        return int(lib.sph_count(self._sim))
+
+    @property
+    def dim(self):
+        return int(lib.sph_sim_dim(self._sim))
+
+    # ---- running ---------------------------------------------------------
+    @property
+    def initialised(self):
+        return self._initialised
+
+    def init(self):
+        """Validate the set-up and compute densities, energies and the first
+        rates (no particles can be added afterwards)."""
+        self._check(lib.sph_init(self._sim))
+        self._initialised = True
+        return self
+
+    def step(self, n=1):
+        """Advance n steps (raises UnstableError if the run blows up; the
+        last good state is kept)."""
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 0:
+            raise make_error(STATUS["SPH_ERR_RANGE"], f"step(n) needs an integer n >= 0, got {n!r}")
+        self._check(lib.sph_step(self._sim, int(n)))
+        return self
+
+    def run_until(self, t_end, max_steps=0):
+        """Advance until time >= t_end (at most max_steps steps, 0 = no limit)."""
+        self._check(lib.sph_run_until(self._sim, float(t_end), int(max_steps)))
+        return self
+
+    def run(self, t_end=None, steps=None, snapshot_every=None, out=None,
+            progress=True, **kwargs):
+        """Run with snapshots, history, plots and a summary: see
+        pysph_front.runner.run.  Returns the summary dict."""
+        from .runner import run
+        return run(self, t_end=t_end, steps=steps, snapshot_every=snapshot_every,
+                   out=out, progress=progress, **kwargs)
+
+    @property
+    def time(self):
+        return float(lib.sph_time(self._sim))
+
+    @property
+    def step_count(self):
+        return int(lib.sph_step_count(self._sim))
+
+    @property
+    def dt(self):
+        """The current (or last) time step."""
+        return float(lib.sph_dt(self._sim))
+
+    # ---- fields ----------------------------------------------------------
+    def _field_shape(self, name):
+        info = lib.sph_field_find(name.encode())
+        if info == ffi.NULL:
+            from .tables import field_names
+            raise make_error(STATUS["SPH_ERR_UNKNOWN_FIELD"],
+                             f"unknown field '{name}'; fields: " + ", ".join(field_names()))
+        comps = info.components
+        n = self.n
+        return (n,) if comps == 1 else (n, comps or self.dim)
+
+    def field(self, name):
+        """A copy of field ``name`` in the order particles were added:
+        shape (n,) for scalars, (n, dim) for vectors; ``id`` as int64."""
+        shape = self._field_shape(name)
+        out = np.empty(shape, dtype=np.float64)
+        if out.size:
+            self._check(lib.sph_get_field(self._sim, name.encode(), _ptr(out), out.size))
+        return out.astype(np.int64) if name == "id" else out
+
+    def fields(self):
+        """Every field as a dict name -> array."""
+        from .tables import field_names
+        return {name: self.field(name) for name in field_names()}
+
+    def set_field(self, name, values):
+        """Overwrite position, velocity or temperature (same shape as
+        field(name), scalars broadcast for scalar fields)."""
+        shape = self._field_shape(name)
+        if len(shape) == 1:
+            a = _per_particle(values, shape[0], name)
+        else:
+            a = self._vectors(values, shape[0], name)
+        if a.size:
+            self._check(lib.sph_set_field(self._sim, name.encode(), _ptr(a), a.size))
+        return self
+
+    # ---- diagnostics and snapshots ----------------------------------------
+    def diagnostics(self):
+        """Energies, momenta, mean temperature, ... (sph_diag) as a dict."""
+        d = ffi.new("sph_diag *")
+        d.size = ffi.sizeof("sph_diag")
+        self._check(lib.sph_diagnostics(self._sim, d))
+        return {
+            "time": d.time, "step": d.step, "dt": d.dt,
+            "kinetic": d.kinetic, "internal": d.internal, "total": d.total,
+            "momentum": np.array(list(d.momentum)[: self.dim]),
+            "angular_momentum": np.array(list(d.angular_momentum)),
+            "mean_temperature": d.mean_temperature, "max_speed": d.max_speed,
+            "min_pair_distance": d.min_pair_distance,
+            "mean_neighbours": d.mean_neighbours,
+        }
+
+    def write(self, path):
+        """Write an HDF5 snapshot (atomically: path.tmp, then renamed)."""
+        self._check(lib.sph_write_snapshot(self._sim, os.fsencode(path)))
+        return os.fspath(path)

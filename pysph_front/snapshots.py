@@ -1,0 +1,72 @@
+"""A run's snapshot series: HDF5 snapshots written by libsph, named by step
+(snapshot_0001500.h5), and the XDMF index ParaView opens, rewritten after
+every snapshot so an interrupted run still has a valid one."""
+import os
+import pathlib
+import re
+
+from ._native import ffi, lib, text
+from .errors import make_error
+
+PATTERN = re.compile(r"snapshot_(\d+)\.h5$")
+#: files a run writes into its folder (a fresh run removes old ones)
+RUN_FILES = ("summary.json", "history.csv", "particles.png", "history.png", "profile.png")
+
+
+def snapshot_name(step):
+    return f"snapshot_{step:07d}.h5"
+
+
+def list_snapshots(folder):
+    """The snapshots in a folder, sorted by step: [(step, path)]."""
+    folder = pathlib.Path(folder)
+    found = []
+    for p in folder.glob("snapshot_*.h5"):
+        m = PATTERN.search(p.name)
+        if m:
+            found.append((int(m.group(1)), p))
+    return sorted(found)
+
+
+def write_xdmf(xdmf_path, snapshot_paths):
+    """Write an XDMF time series over the snapshots (sph_write_xdmf)."""
+    keep = [ffi.new("char[]", os.fsencode(p)) for p in snapshot_paths]
+    arr = ffi.new("const char *[]", keep) if keep else ffi.NULL
+    err = ffi.new("char[]", 1024)
+    rc = lib.sph_write_xdmf(os.fsencode(xdmf_path), len(keep), arr, err, 1024)
+    if rc != lib.SPH_OK:
+        raise make_error(rc, text(err))
+
+
+class SnapshotSeries:
+    """Snapshots of one run in ``folder``, indexed by ``folder/NAME.xdmf``.
+
+    A fresh run (continue_from_step None) removes earlier snapshots, XDMF
+    files and run outputs in the folder; a restart keeps the snapshots up to
+    its step (so the XDMF spans the whole run) and removes later ones."""
+
+    def __init__(self, folder, name, continue_from_step=None):
+        self.folder = pathlib.Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.xdmf = self.folder / f"{name}.xdmf"
+        self.paths = []
+        for step, p in list_snapshots(self.folder):
+            if continue_from_step is not None and step <= continue_from_step:
+                self.paths.append(p)
+            else:
+                p.unlink()
+        if continue_from_step is None:
+            for p in self.folder.glob("*.xdmf"):
+                p.unlink()
+            for f in RUN_FILES:
+                (self.folder / f).unlink(missing_ok=True)
+        self.last_step = None
+
+    def write(self, sim):
+        path = self.folder / snapshot_name(sim.step_count)
+        sim.write(path)
+        if path not in self.paths:
+            self.paths.append(path)
+        self.last_step = sim.step_count
+        write_xdmf(self.xdmf, self.paths)
+        return path

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Set up and run the whole test suite, from a fresh Debian 12 machine (root):
+#
+#     bash tools/run_tests.sh [--slow]
+#
+# installs missing Debian packages, makes the virtual environment .venv with
+# meson, ninja, pytest and the Python dependencies, configures build/ and
+# runs `meson test` on the suites c and python (--slow adds the suite slow:
+# the full default case and the installed package / quick start).  Exits
+# non-zero if any test fails or if no test ran.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source tools/setup_env.sh
+
+suites=(--suite c --suite python)
+for arg in "$@"; do
+    case $arg in
+        --slow) suites+=(--suite slow) ;;
+        -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+        *) echo "usage: bash tools/run_tests.sh [--slow]" >&2; exit 2 ;;
+    esac
+done
+
+sph_install_debs
+sph_make_venv .venv
+echo "== Python tools and dependencies"
+.venv/bin/python -m pip install --quiet meson meson-python ninja numpy cffi matplotlib \
+    tqdm pytest h5py
+export PATH="$PWD/.venv/bin:$PATH"     # meson finds this python3 and its packages
+
+if [ -d build/meson-private ]; then
+    meson setup --reconfigure build -Dpython=true -Dtests=true
+else
+    meson setup build -Dpython=true -Dtests=true
+fi
+rc=0
+meson test -C build "${suites[@]}" --print-errorlogs || rc=$?
+
+# One closing line with the counts, from meson's machine-readable log.
+python3 - build/meson-logs/testlog.json "$rc" <<'PY'
+import json, sys
+counts = {"OK": 0, "FAIL": 0, "SKIP": 0}
+for line in open(sys.argv[1]):
+    r = json.loads(line)["result"]
+    key = "OK" if r in ("OK", "EXPECTEDFAIL") else "SKIP" if r == "SKIP" else "FAIL"
+    counts[key] += 1
+total = sum(counts.values())
+print(f"tests: {counts['OK']} passed, {counts['FAIL']} failed, {counts['SKIP']} skipped")
+if total == 0:
+    print("error: no test ran", file=sys.stderr)
+    sys.exit(1)
+sys.exit(1 if counts["FAIL"] or int(sys.argv[2]) else 0)
+PY
