@@ -5,7 +5,18 @@ extension was compiled against sph.h (``lib.SPH_VERSION_NUMBER``) and links
 libsph (``lib.sph_version_number()``); they must agree, or the front end
 would misread the library's structures.
 """
-from ._libsph import ffi, lib  # noqa: F401  (re-exported)
+import pathlib
+
+try:
+    from ._libsph import ffi, lib  # noqa: F401  (re-exported)
+except ImportError as exc:
+    _here = pathlib.Path(__file__).resolve().parent
+    raise ImportError(
+        f"pysph_front's compiled extension _libsph is missing from {_here}: "
+        "this is the source folder, or a build that did not finish.  Install the "
+        "package (pip install .), or build it (meson setup build && ninja -C build) and "
+        "run with PYTHONPATH=build and python3 -P (so the current folder's source copy "
+        f"is not imported first).  ({exc})") from exc
 
 
 def _text(ptr):

@@ -82,7 +82,7 @@ def cmd_run(args):
     if args.restart:
         sim = Simulation.read(args.restart)
         try:
-            case = read_case(args.case)
+            case = read_case(args.case or _case_of_run(pathlib.Path(args.restart).parent))
             keys = lib_keys(sim.dim, sim.kernel, sim.eos)
             case.validate(keys)
             params, options, _ = keys
@@ -121,6 +121,16 @@ def cmd_run(args):
               file=sys.stderr)
         return 130
     return 0
+
+
+def _case_of_run(folder):
+    """The case a run folder came from (its summary.json), if still known."""
+    from .case import list_cases
+    try:
+        name = json.loads((folder / "summary.json").read_text())["case"]
+    except (OSError, ValueError, KeyError):
+        return None
+    return name if name in list_cases() else None
 
 
 def cmd_list(args):

@@ -46,6 +46,7 @@ pysph_ext = python.extension_module('_libsph', cffi_c,
   c_args: ['-w'],
   override_options: ['c_std=c11', 'warning_level=0'],
   install: true,
+  install_tag: 'python-runtime',   # the wheel installs only this tag
   subdir: 'pysph_front',
 )
 

@@ -20,7 +20,7 @@ def _marker_area(pos, spacing, panel_inches):
     """Marker area (points^2) so a marker spans about one particle spacing
     on a panel about panel_inches wide."""
     span = float(max(np.ptp(pos[:, 0]), np.ptp(pos[:, 1]))) + 2 * spacing
-    return max(1.0, (spacing / span * panel_inches * 0.75 * 72) ** 2)
+    return max(1.0, (spacing / span * panel_inches * 0.65 * 72) ** 2)
 
 
 def particles_png(path, pos, fields, title=""):

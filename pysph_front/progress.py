@@ -1,5 +1,6 @@
 """A progress bar for long runs (tqdm), off when stderr is not a terminal,
 and the Ctrl-C handling of a run."""
+import os
 import signal
 import sys
 import threading
@@ -17,9 +18,13 @@ class Progress:
                 from tqdm import tqdm
             except ImportError:      # a dependency, but a bar is not essential
                 return
+            try:
+                width = os.get_terminal_size(self.stream.fileno()).columns
+            except (OSError, ValueError, AttributeError):
+                width = 0
             self.bar = tqdm(total=total, file=self.stream, unit="step" if by_steps else "t",
-                            dynamic_ncols=True, leave=True,
-                            bar_format="{l_bar}{bar}| {elapsed}<{remaining} {postfix}")
+                            dynamic_ncols=width > 0, ncols=None if width > 0 else 100,
+                            leave=True, bar_format="{l_bar}{bar}| {elapsed}<{remaining}{postfix}")
             self.done = 0.0
 
     def update(self, done, time, step, dt, drift):

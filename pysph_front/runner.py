@@ -14,7 +14,7 @@ import time as _time
 from .errors import STATUS, SphError, UnstableError, make_error
 from .history import History
 from .progress import Progress, StopOnInterrupt
-from .snapshots import SnapshotSeries
+from .snapshots import SnapshotSeries, snapshot_name
 from . import summary as _summary
 
 CHUNK_SECONDS = 0.2
@@ -70,7 +70,8 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
         series = SnapshotSeries(out, name, continue_from_step=s0 if restart else None)
         if restart and (out / "history.csv").exists():
             history = History.read(out / "history.csv").until_step(s0)
-        series.write(sim)
+        if not (restart and series.paths and series.paths[-1].name == snapshot_name(s0)):
+            series.write(sim)         # (a restart in place already has it)
     diag = sim.diagnostics()
     history.record(diag)
     e0 = history.rows[0]["total"]

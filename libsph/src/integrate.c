@@ -214,6 +214,10 @@ int integrate_step(sph_sim *sim)
         return rc;
     rc = sim->opt.integrator == INTEGRATOR_MIDPOINT ? midpoint_step(sim, dt)
                                                      : leapfrog_step(sim, dt);
+    /* check before the EOS sees the final state: a density at 1/b is a
+     * blow-up (SPH_ERR_UNSTABLE), not an EOS failure */
+    if (rc == SPH_OK)
+        rc = state_check(sim, 0);
     if (rc == SPH_OK)
         rc = eos_update(sim);
     if (rc == SPH_OK)

@@ -211,6 +211,47 @@ static int check_positive(sph_sim *sim, const char *what, const double *v, size_
     return SPH_OK;
 }
 
+/* Exact duplicates among the existing and the new positions: sort all
+ * points lexicographically (O(N log N), once per call) and compare
+ * neighbours in that order. */
+typedef struct point_ref {
+    double x[3];
+    int64_t id;
+} point_ref;
+
+static int cmp_point(const void *pa, const void *pb)
+{
+    const point_ref *a = pa, *b = pb;
+    for (int d = 0; d < 3; d++) {
+        if (a->x[d] < b->x[d]) return -1;
+        if (a->x[d] > b->x[d]) return 1;
+    }
+    return (a->id > b->id) - (a->id < b->id);
+}
+
+static int check_coincident(sph_sim *sim, size_t n, const double *pos)
+{
+    const size_t dim = (size_t)sim->dim, old = sim->n_owned, total = old + n;
+    point_ref *pts = malloc(total * sizeof *pts);
+    if (!pts)
+        return sim_fail(sim, SPH_ERR_NOMEM, "out of memory checking %zu positions", total);
+    for (size_t i = 0; i < total; i++) {
+        for (size_t d = 0; d < 3; d++)
+            pts[i].x[d] = d >= dim ? 0.0 : i < old ? sim->pa.x[d][i] : pos[(i - old) * dim + d];
+        pts[i].id = i < old ? sim->pa.id[i] : (int64_t)i;
+    }
+    qsort(pts, total, sizeof *pts, cmp_point);
+    int rc = SPH_OK;
+    for (size_t k = 1; k < total && rc == SPH_OK; k++)
+        if (pts[k].x[0] == pts[k - 1].x[0] && pts[k].x[1] == pts[k - 1].x[1] &&
+            pts[k].x[2] == pts[k - 1].x[2])
+            rc = sim_fail(sim, SPH_ERR_PARTICLES,
+                          "particles %lld and %lld coincide (same position); nothing was added",
+                          (long long)pts[k - 1].id, (long long)pts[k].id);
+    free(pts);
+    return rc;
+}
+
 SPH_API int sph_add_particles(sph_sim *sim, size_t n, const double *pos,
                               const double *vel, const double *mass,
                               const double *temperature)
@@ -232,6 +273,8 @@ SPH_API int sph_add_particles(sph_sim *sim, size_t n, const double *pos,
         (vel && (rc = check_finite(sim, "velocity", vel, n * dim))) ||
         (rc = check_positive(sim, "mass", mass, n)) ||
         (rc = check_positive(sim, "temperature", temperature, n)))
+        return rc;
+    if ((rc = check_coincident(sim, n, pos)))
         return rc;
     size_t first = sim->n_owned;
     rc = particles_reserve(sim, first + n);

@@ -372,6 +372,9 @@ int rates_compute(sph_sim *sim)
     if (c.summation)
         halos_copy(sim, pa->rho);
     halos_copy(sim, pa->rhoH);
+    /* summation density is only known now: check it before the EOS */
+    if (c.summation && (rc = state_check(sim, 0)))
+        return rc;
     rc = eos_update(sim);
     if (rc)
         return rc;

@@ -2,11 +2,12 @@
 # Build cases/c/drop2d.c against an installed libsph, the way a C user does:
 # meson install into a scratch prefix, then cc with pkg-config libsph only.
 set -eu
+exec 2>&1
 build_root=$1
 source_root=$2
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
-meson install -C "$build_root" --destdir "$prefix" --quiet >/dev/null
+meson install -C "$build_root" --destdir "$prefix" --quiet --no-rebuild >/dev/null
 pc=$(find "$prefix" -name libsph.pc | head -n 1)
 [ -n "$pc" ] || { echo "libsph.pc not installed"; exit 1; }
 pcdir=$(dirname "$pc")

@@ -155,7 +155,7 @@ static void state_grid(const sph_eos_type *e, const double *par, double *rho,
     }
     for (i = 0; i < NGRID_RHO; i++)
         for (j = 0; j < NGRID_T; j++) {
-            rho[i * NGRID_T + j] = rho_top * i / (NGRID_RHO - 1);
+            rho[i * NGRID_T + j] = rho_top * (i + 1) / NGRID_RHO;
             T[i * NGRID_T + j] = 0.05 * pow(2.0, j); /* 0.05 .. 3.2 */
         }
 }

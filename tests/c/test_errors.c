@@ -126,12 +126,15 @@ static void particle_errors(void)
     CHECK(sph_add_particles(sim, 4, NULL, NULL, m, T) == SPH_ERR_NULL);
     CHECK(sph_count(sim) == 0); /* nothing added by the failed calls */
     CHECK_OK(sph_add_particles(sim, 4, pos, NULL, m, T));
-    CHECK_OK(sph_add_particles(sim, 1, pos + 2, NULL, m, T)); /* coincides with particle 1 */
-    CHECK_ERR(sph_init(sim), SPH_ERR_PARTICLES, sim, "coincide");
+    CHECK_ERR(sph_add_particles(sim, 1, pos + 2, NULL, m, T), SPH_ERR_PARTICLES, sim,
+              "particles 1 and 4 coincide"); /* coincides with particle 1 */
+    double twins[4] = {5, 5, 5, 5};
+    CHECK_ERR(sph_add_particles(sim, 2, twins, NULL, m, T), SPH_ERR_PARTICLES, sim, "coincide");
+    CHECK(sph_count(sim) == 4);
     CHECK(sph_step(sim, 1) == SPH_ERR_STATE);
     double out[4];
     CHECK_ERR(sph_get_field(sim, "densty", out, 4), SPH_ERR_UNKNOWN_FIELD, sim, "density_long");
-    CHECK_ERR(sph_get_field(sim, "mass", out, 4), SPH_ERR_SIZE, sim, "len = 5");
+    CHECK_ERR(sph_get_field(sim, "mass", out, 3), SPH_ERR_SIZE, sim, "len = 4");
     sph_sim_destroy(&sim);
 
     /* too dense a start for the vdw EOS */

@@ -179,11 +179,20 @@ static void check_derivatives(const sph_kernel_type *k, int dim)
     CHECK_MSG(bad_d2w == 0, "%s %dD: d2W differs from differences of dW", k->name, dim);
 }
 
+/* the smallest r with r / H >= support (support * H may round below) */
+static double at_support(const sph_kernel_type *k)
+{
+    double r = k->support * H;
+    while (r / H < k->support)
+        r = nextafter(r, INFINITY);
+    return r;
+}
+
 /* ---- support and sign ----------------------------------------------------------- */
 
 static void check_support(const sph_kernel_type *k, int dim)
 {
-    const double rs = k->support * H;
+    const double rs = at_support(k);
     const double w_in = sph_kernel_w(k, dim, rs * (1.0 - 1e-3), H);
     int i, negative = 0;
 
@@ -250,7 +259,12 @@ static void check_sampled(const sph_kernel_type *k, int dim)
         if (fabs(kernel_sampled_w(&ks, r) - w) > 0.0)
             err_w = INFINITY; /* the two inline evaluators must agree */
     }
-    kernel_sampled_eval(&ks, ks.radius, &w, &dw);
+    {
+        double r = ks.radius;
+        while ((size_t)(r * ks.inv_h_step) < ks.nint)
+            r = nextafter(r, INFINITY);
+        kernel_sampled_eval(&ks, r, &w, &dw);
+    }
     outside_zero = w == 0.0 && dw == 0.0 && kernel_sampled_w(&ks, 2.0 * ks.radius) == 0.0;
     CHECK_MSG(err_w <= wtol, "%s %dD: sampled W error %.3g > %.3g", k->name, dim, err_w, wtol);
     CHECK_MSG(err_dw <= dwtol, "%s %dD: sampled dW error %.3g > %.3g", k->name, dim, err_dw,

@@ -7,8 +7,11 @@
  *     midpoint, adaptive step, periodic x, and variants with thermostat,
  *     two-step heat flux, summation / normalised density, artificial stress,
  *     gravity and frequent re-sorts); 1D and 3D round trips too;
- *   - XDMF over 3 snapshots (2D and 1D): a temporal collection with 3 grids
+ *   - user kernel / EOS tables: a clear error until they are registered;
+ *   - XDMF over 3 snapshots (1D, 2D, 3D): a temporal collection with 3 grids
  *     at the right times, relative paths;
+ *   - crafted files (valid HDF5, invalid snapshot: missing or mistyped items,
+ *     wrong shapes, links, compression, NaN, bad ids, ...) are refused;
  *   - errors: unwritable folder, missing file, truncated and non-HDF5 files,
  *     mutated bytes (no crash), a failed overwrite keeps the old file,
  *     uninitialised sims, NULL arguments; HDF5's error printing is left as
@@ -26,8 +29,10 @@
 #include <hdf5.h>
 #include "check.h"
 #include "sph/sph.h"
+#include "sph/sph_plugin.h"
 
 static char tmpdir[64];
+static long h5_ids(void);
 
 static void path_in(char *buf, size_t len, const char *name)
 {
@@ -215,6 +220,67 @@ static void round_trip(const drop_case *dc)
     remove(path);
 }
 
+/* A snapshot of a simulation with user tables (used, not registered) reads
+ * back only once the tables are registered, and then bit for bit. */
+static sph_kernel_type user_kernel;
+static sph_eos_type user_eos;
+
+static void test_user_tables(void)
+{
+    user_kernel = *sph_kernel_find("cubic_spline");
+    user_kernel.name = "snapshot_test_kernel";
+    user_eos = *sph_eos_find("vdw");
+    user_eos.name = "snapshot_test_eos";
+    drop_case dc = {"user_tables", 2, "leapfrog", 0.01, NULL, 0};
+    /* make_drop with the tables swapped in before sph_init */
+    sph_sim *sim = NULL;
+    CHECK_OK(sph_sim_create(2, &sim));
+    CHECK_OK(sph_use_kernel(sim, &user_kernel));
+    CHECK_OK(sph_use_eos(sim, &user_eos));
+    double pos[2 * 36], m[36], T[36];
+    for (int i = 0; i < 36; i++) {
+        pos[2 * i] = 0.75 * (i % 6);
+        pos[2 * i + 1] = 0.75 * (i / 6);
+        m[i] = 1.0;
+        T[i] = 0.3;
+    }
+    CHECK_OK(sph_set_param(sim, "h", 1.0));
+    CHECK_OK(sph_set_param(sim, "dt", dc.dt));
+    CHECK_OK(sph_add_particles(sim, 36, pos, NULL, m, T));
+    CHECK_OK(sph_init(sim));
+    CHECK_OK(sph_step(sim, 5));
+    char path[128];
+    path_in(path, sizeof path, "user_tables.h5");
+    CHECK_OK(sph_write_snapshot(sim, path));
+
+    sph_sim *back = NULL;
+    int rc = sph_read_snapshot(path, &back);
+    CHECK(rc == SPH_ERR_UNKNOWN_KERNEL);
+    CHECK(back && strstr(sph_last_error(back), "snapshot_test_kernel") != NULL &&
+          strstr(sph_last_error(back), "sph_kernel_register") != NULL);
+    sph_sim_destroy(&back);
+    char err[256];
+    CHECK_OK(sph_kernel_register(&user_kernel, err, sizeof err));
+    rc = sph_read_snapshot(path, &back);
+    CHECK(rc == SPH_ERR_UNKNOWN_EOS);
+    CHECK(back && strstr(sph_last_error(back), "snapshot_test_eos") != NULL &&
+          strstr(sph_last_error(back), "sph_eos_register") != NULL);
+    sph_sim_destroy(&back);
+    CHECK_OK(sph_eos_register(&user_eos, err, sizeof err));
+    rc = sph_read_snapshot(path, &back);
+    CHECK_MSG(rc == SPH_OK, "user tables: %s", sph_last_error(back));
+    if (rc == SPH_OK) {
+        compare_setup(sim, back, "user tables");
+        compare_fields(sim, back, "user tables");
+        CHECK_OK(sph_step(sim, 5));
+        CHECK_OK(sph_step(back, 5));
+        compare_fields(sim, back, "user tables, 5 more steps");
+    }
+    sph_sim_destroy(&back);
+    sph_sim_destroy(&sim);
+    remove(path);
+}
+
 /* ---- XDMF ---------------------------------------------------------------- */
 
 static char *slurp(const char *path, size_t *len)
@@ -315,6 +381,217 @@ static void test_xdmf(int dim)
     remove(xdmf);
     for (int k = 0; k < 3; k++)
         remove(paths[k]);
+    sph_sim_destroy(&sim);
+}
+
+/* ---- crafted files: valid HDF5, invalid snapshots ------------------------ */
+
+static void set_attr_long(hid_t obj, const char *name, long v)
+{
+    H5Adelete(obj, name);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_LONG, &v);
+    H5Aclose(a);
+    H5Sclose(sp);
+}
+
+static void set_attr_double(hid_t obj, const char *name, double v)
+{
+    H5Adelete(obj, name);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &v);
+    H5Aclose(a);
+    H5Sclose(sp);
+}
+
+static void set_attr_string(hid_t obj, const char *name, const char *v, int vlen)
+{
+    H5Adelete(obj, name);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, vlen ? H5T_VARIABLE : strlen(v) + 1);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    if (vlen)
+        H5Awrite(a, t, &v);
+    else
+        H5Awrite(a, t, v);
+    H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+}
+
+/* Replace /State/<name> by a dataset of n x ncols (ncols 0: 1D) of type
+ * ftype filled from data (NULL: zeros), optionally chunked and compressed. */
+static void replace_dataset(hid_t state, const char *name, hsize_t n, hsize_t ncols,
+                            hid_t ftype, hid_t mtype, const void *data, int chunked)
+{
+    H5Ldelete(state, name, H5P_DEFAULT);
+    hsize_t dims[2] = {n, ncols};
+    hid_t sp = H5Screate_simple(ncols ? 2 : 1, dims, NULL);
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (chunked) {
+        H5Pset_chunk(dcpl, ncols ? 2 : 1, dims);
+        H5Pset_deflate(dcpl, 6);
+    }
+    hid_t d = H5Dcreate2(state, name, ftype, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    size_t count = (size_t)(n * (ncols ? ncols : 1));
+    void *zeros = data ? NULL : calloc(count ? count : 1, 16);
+    H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data ? data : zeros);
+    free(zeros);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(sp);
+}
+
+enum craft_op {
+    C_NO_N, C_N_PLUS_1, C_N_HUGE, C_DIM_4, C_FORMAT_2, C_TIME_INF, C_STEP_NEG, C_DT_NAN,
+    C_KERNEL_BOGUS, C_KERNEL_VLEN, C_KERNEL_INT, C_PARAM_RANGE, C_PARAM_EXTRA, C_PARAM_MISSING,
+    C_OPTION_BAD, C_NO_OPTIONS, C_NO_STATE, C_STATE_SOFTLINK, C_STATE_EXTERNAL, C_X_WIDE,
+    C_X_INT, C_X_CHUNKED, C_RHO_NAN, C_M_NEG, C_ID_DUP, C_ID_RANGE, C_ID_FLOAT, C_CV_NAN,
+    C_RHO_LIMIT, C_COUNT
+};
+static const char *const craft_names[C_COUNT] = {
+    "no n", "n + 1", "huge n", "dim 4", "format_version 2", "time inf", "step < 0", "dt NaN",
+    "unknown kernel", "kernel as vlen string", "kernel as integer", "h out of range",
+    "unknown parameter", "missing parameter", "bad option", "no Options", "no State",
+    "State as soft link", "State as external link", "x too wide", "x as integers",
+    "x chunked and compressed", "rho NaN", "m < 0", "duplicate ids", "id out of range",
+    "id as floats", "cv NaN", "rho at 1/b"};
+
+static void craft(const char *path, int op, size_t n, int dim)
+{
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, fapl);
+    H5Pclose(fapl);
+    hid_t h = H5Gopen2(f, "Header", H5P_DEFAULT);
+    hid_t p = H5Gopen2(f, "Parameters", H5P_DEFAULT);
+    hid_t st = H5Gopen2(f, "State", H5P_DEFAULT);
+    double *buf = calloc(n * 4 + 4, sizeof *buf);
+    int64_t *ids = calloc(n + 1, sizeof *ids);
+    switch (op) {
+    case C_NO_N: H5Adelete(h, "n"); break;
+    case C_N_PLUS_1: set_attr_long(h, "n", (long)n + 1); break;
+    case C_N_HUGE: set_attr_long(h, "n", 1L << 40); break;
+    case C_DIM_4: set_attr_long(h, "dim", 4); break;
+    case C_FORMAT_2: set_attr_long(h, "format_version", 2); break;
+    case C_TIME_INF: set_attr_double(h, "time", HUGE_VAL); break;
+    case C_STEP_NEG: set_attr_long(h, "step", -5); break;
+    case C_DT_NAN: set_attr_double(h, "dt", NAN); break;
+    case C_KERNEL_BOGUS: set_attr_string(h, "kernel", "no_such_kernel", 0); break;
+    case C_KERNEL_VLEN: set_attr_string(h, "kernel", "hyperbolic", 1); break;
+    case C_KERNEL_INT: H5Adelete(h, "kernel"); set_attr_long(h, "kernel", 3); break;
+    case C_PARAM_RANGE: set_attr_double(p, "h", -1.0); break;
+    case C_PARAM_EXTRA: set_attr_double(p, "bogus", 1.0); break;
+    case C_PARAM_MISSING: H5Adelete(p, "eta"); break;
+    case C_OPTION_BAD: {
+        hid_t o = H5Gopen2(h, "Options", H5P_DEFAULT);
+        set_attr_string(o, "integrator", "rk4", 0);
+        H5Gclose(o);
+        break;
+    }
+    case C_NO_OPTIONS: H5Ldelete(h, "Options", H5P_DEFAULT); break;
+    case C_NO_STATE: H5Ldelete(f, "State", H5P_DEFAULT); break;
+    case C_STATE_SOFTLINK:
+        H5Lmove(f, "State", f, "State_moved", H5P_DEFAULT, H5P_DEFAULT);
+        H5Lcreate_soft("/State_moved", f, "State", H5P_DEFAULT, H5P_DEFAULT);
+        break;
+    case C_STATE_EXTERNAL:
+        H5Lmove(f, "State", f, "State_moved", H5P_DEFAULT, H5P_DEFAULT);
+        H5Lcreate_external(path, "/State_moved", f, "State", H5P_DEFAULT, H5P_DEFAULT);
+        break;
+    case C_X_WIDE:
+        replace_dataset(st, "x", n, (hsize_t)dim + 1, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, NULL, 0);
+        break;
+    case C_X_INT:
+        replace_dataset(st, "x", n, (hsize_t)dim, H5T_STD_I64LE, H5T_NATIVE_INT64, NULL, 0);
+        break;
+    case C_X_CHUNKED:
+        replace_dataset(st, "x", n, (hsize_t)dim, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, NULL, 1);
+        break;
+    case C_RHO_NAN:
+    case C_M_NEG:
+    case C_RHO_LIMIT: {
+        const char *name = op == C_M_NEG ? "m" : "rho";
+        hid_t d = H5Dopen2(st, name, H5P_DEFAULT);
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+        H5Dclose(d);
+        buf[n / 2] = op == C_RHO_NAN ? NAN : op == C_M_NEG ? -1.0 : 2.0;
+        replace_dataset(st, name, n, 0, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, buf, 0);
+        break;
+    }
+    case C_ID_DUP:
+    case C_ID_RANGE:
+        for (size_t i = 0; i < n; i++)
+            ids[i] = (int64_t)i;
+        ids[n - 1] = op == C_ID_DUP ? 0 : (int64_t)n;
+        replace_dataset(st, "id", n, 0, H5T_STD_I64LE, H5T_NATIVE_INT64, ids, 0);
+        break;
+    case C_ID_FLOAT:
+        for (size_t i = 0; i < n; i++)
+            buf[i] = (double)i;
+        replace_dataset(st, "id", n, 0, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, buf, 0);
+        break;
+    case C_CV_NAN: set_attr_double(st, "cv", NAN); break;
+    default: break;
+    }
+    free(buf);
+    free(ids);
+    if (st >= 0)
+        H5Gclose(st);
+    H5Gclose(p);
+    H5Gclose(h);
+    H5Fclose(f);
+}
+
+static void test_crafted(void)
+{
+    drop_case dc = {"crafted", 2, "leapfrog", 0.01, NULL, 0};
+    sph_sim *sim = make_drop(&dc);
+    if (!sim)
+        return;
+    CHECK_OK(sph_step(sim, 2));
+    char good[128], bad[128];
+    path_in(good, sizeof good, "crafted_good.h5");
+    path_in(bad, sizeof bad, "crafted.h5");
+    CHECK_OK(sph_write_snapshot(sim, good));
+    size_t len = 0;
+    char *bytes = slurp(good, &len);
+    for (int op = 0; op < C_COUNT && bytes; op++) {
+        FILE *fp = fopen(bad, "wb");
+        fwrite(bytes, 1, len, fp);
+        fclose(fp);
+        H5E_BEGIN_TRY { craft(bad, op, sph_count(sim), 2); } H5E_END_TRY;
+        sph_sim *s = NULL;
+        long ids = h5_ids();
+        int rc = sph_read_snapshot(bad, &s);
+        int want = op == C_KERNEL_BOGUS ? SPH_ERR_UNKNOWN_KERNEL : SPH_ERR_FORMAT;
+        CHECK_MSG(rc == want, "crafted '%s': rc %d, want %d (%s)", craft_names[op], rc, want,
+                  sph_last_error(s));
+        CHECK_MSG(s && strstr(sph_last_error(s), bad) != NULL, "crafted '%s': message '%s'",
+                  craft_names[op], sph_last_error(s));
+        CHECK_MSG(h5_ids() == ids, "crafted '%s': HDF5 identifiers leaked", craft_names[op]);
+        sph_sim_destroy(&s);
+        /* the index writer refuses what it cannot index, and never crashes */
+        char xdmf[128], err[256];
+        path_in(xdmf, sizeof xdmf, "crafted.xdmf");
+        const char *one[1] = {bad};
+        sph_write_xdmf(xdmf, 1, one, err, sizeof err);
+        remove(xdmf);
+    }
+    free(bytes);
+    /* files HDF5 writes by default (superblock 0, no checksums) are refused
+     * before HDF5 parses them */
+    hid_t f = H5Fcreate(bad, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+    sph_sim *s = NULL;
+    CHECK(sph_read_snapshot(bad, &s) == SPH_ERR_FORMAT);
+    CHECK(s && strstr(sph_last_error(s), "superblock") != NULL);
+    sph_sim_destroy(&s);
+    remove(bad);
+    remove(good);
     sph_sim_destroy(&sim);
 }
 
@@ -648,9 +925,12 @@ int main(void)
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
         round_trip(&cases[k]);
+    test_user_tables();
     test_xdmf(2);
     test_xdmf(1);
+    test_xdmf(3);
     test_errors();
+    test_crafted();
     test_threads();
     if (rmdir(tmpdir) != 0)
         fprintf(stderr, "note: %s not empty\n", tmpdir);

@@ -132,8 +132,9 @@ SPH_API int sph_param_info(const sph_sim *sim, const char *key, double *lo,
 /* ---- particles ----------------------------------------------------------- */
 /* Append n particles.  pos and vel are row-major n x dim (vel may be NULL for
  * rest); mass and temperature have n entries each.  Only before sph_init.
- * Non-finite values and non-positive mass or temperature are rejected
- * (nothing is added then); coincident particles are rejected by sph_init. */
+ * Non-finite values, non-positive mass or temperature and coincident
+ * particles (equal positions, among the new ones or with earlier ones) are
+ * rejected, and nothing is added then. */
 SPH_API int sph_add_particles(sph_sim *sim, size_t n, const double *pos,
                               const double *vel, const double *mass,
                               const double *temperature);

@@ -2,12 +2,15 @@
  * hdf5_util.c - HDF5 helpers: the libsph HDF5 lock, silencing and error
  * text, and checked attribute / dataset reads and writes (see hdf5_util.h).
  */
+#include <errno.h>
 #include <limits.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include "sph/sph.h"
 #include "io/hdf5_util.h"
 
 /* The longest string attribute we accept from a file. */
@@ -112,7 +115,51 @@ hid_t h5u_fapl(void)
         return fapl;
     /* keep locking, but do not fail on file systems that cannot lock */
     H5Pset_file_locking(fapl, 1, 1);
+    /* 1.8 format: checksummed metadata, readable by HDF5 >= 1.8 */
+    if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
+        H5Pclose(fapl);
+        return H5I_INVALID_HID;
+    }
     return fapl;
+}
+
+int h5u_check_file(const char *path, char *why, size_t whylen)
+{
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        set_why(why, whylen, "cannot open: %s", strerror(errno));
+        return SPH_ERR_IO;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        set_why(why, whylen, "cannot open: not a regular file");
+        return SPH_ERR_IO;
+    }
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        set_why(why, whylen, "cannot open: %s", strerror(errno));
+        return SPH_ERR_IO;
+    }
+    unsigned char head[9];
+    size_t got = fread(head, 1, sizeof head, fp);
+    int err = ferror(fp) ? errno : 0;
+    fclose(fp);
+    if (err) {
+        set_why(why, whylen, "cannot read: %s", strerror(err));
+        return SPH_ERR_IO;
+    }
+    if (got < sizeof head || memcmp(head, sig, sizeof sig) != 0) {
+        set_why(why, whylen, "not an HDF5 file");
+        return SPH_ERR_FORMAT;
+    }
+    if (head[8] < 2) {
+        set_why(why, whylen,
+                "not a libsph snapshot: HDF5 superblock version %u without metadata "
+                "checksums (libsph writes version 2 or later)",
+                (unsigned)head[8]);
+        return SPH_ERR_FORMAT;
+    }
+    return SPH_OK;
 }
 
 int h5u_exists(hid_t loc, const char *name)
@@ -129,8 +176,12 @@ int h5u_exists(hid_t loc, const char *name)
 
 hid_t h5u_create_group(hid_t loc, const char *name, char *why, size_t whylen)
 {
+    /* links and attributes stay in the (checksummed) object header rather
+     * than in fractal heaps and B-trees: fewer structures to verify */
     hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
-    if (gcpl < 0 || H5Pset_obj_track_times(gcpl, 0) < 0) {
+    if (gcpl < 0 || H5Pset_obj_track_times(gcpl, 0) < 0 ||
+        H5Pset_link_phase_change(gcpl, 1024, 512) < 0 ||
+        H5Pset_attr_phase_change(gcpl, 1024, 512) < 0) {
         hdf5_fail(why, whylen, "creating group", name);
         if (gcpl >= 0)
             H5Pclose(gcpl);
@@ -194,13 +245,16 @@ int h5u_write_attr_string(hid_t obj, const char *name, const char *value,
     hid_t type = H5Tcopy(H5T_C_S1);
     if (type < 0)
         return hdf5_fail(why, whylen, "creating string type for", name);
-    /* variable-length UTF-8: h5py and friends read it as str, not bytes */
+    /* fixed-length, NUL-terminated UTF-8.  Not variable-length: those live
+     * in HDF5's global heap, whose reader (1.10) can loop forever on a
+     * damaged file, so the reader refuses them (h5py reads these as bytes) */
     int rc = H5U_OK;
-    if (H5Tset_size(type, H5T_VARIABLE) < 0 || H5Tset_strpad(type, H5T_STR_NULLTERM) < 0 ||
+    if (H5Tset_size(type, strlen(value) + 1) < 0 ||
+        H5Tset_strpad(type, H5T_STR_NULLTERM) < 0 ||
         H5Tset_cset(type, H5T_CSET_UTF8) < 0)
         rc = hdf5_fail(why, whylen, "creating string type for", name);
     else
-        rc = write_attr(obj, name, type, type, &value, why, whylen);
+        rc = write_attr(obj, name, type, type, value, why, whylen);
     H5Tclose(type);
     return rc;
 }
@@ -297,25 +351,10 @@ int h5u_read_attr_string(hid_t obj, const char *name, char *buf, size_t len,
         goto done;
     }
     if (vl > 0) {
-        char *p = NULL;
-        if (H5Tset_size(mtype, H5T_VARIABLE) < 0 || H5Aread(attr, mtype, &p) < 0) {
-            rc = hdf5_fail(why, whylen, "reading attribute", name);
-            goto done;
-        }
-        if (!p) {
-            rc = H5U_OK;  /* a NULL variable-length string reads as "" */
-            goto done;
-        }
-        size_t sl = strnlen(p, H5U_MAX_STRING + 1);
-        if (sl >= len) {
-            set_why(why, whylen, "attribute '%s' is too long (%zu characters, at most %zu)",
-                    name, sl, len - 1);
-            rc = H5U_ESHAPE;
-        } else {
-            memcpy(buf, p, sl);
-            buf[sl] = '\0';
-        }
-        H5free_memory(p);
+        /* never read from the global heap of an untrusted file */
+        set_why(why, whylen, "attribute '%s' is a variable-length string "
+                             "(libsph writes fixed-length ones)", name);
+        rc = H5U_ESHAPE;
         goto done;
     }
     size_t size = H5Tget_size(ftype);
@@ -404,24 +443,6 @@ int h5u_read_attr_long(hid_t obj, const char *name, long *out, char *why,
     H5Tclose(ftype);
     H5Aclose(attr);
     return rc;
-}
-
-static herr_t count_cb(hid_t loc, const char *name, const H5A_info_t *info, void *data)
-{
-    (void)loc;
-    (void)name;
-    (void)info;
-    (*(long *)data)++;
-    return 0;
-}
-
-long h5u_attr_count(hid_t obj)
-{
-    long count = 0;
-    hsize_t idx = 0;
-    if (H5Aiterate2(obj, H5_INDEX_NAME, H5_ITER_NATIVE, &idx, count_cb, &count) < 0)
-        return -1;
-    return count;
 }
 
 /* ---- datasets ---- */

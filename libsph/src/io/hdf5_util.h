@@ -58,9 +58,19 @@ void h5u_unlock(h5u_guard *g);
  * or "unknown HDF5 error" when the stack is empty; clears the stack. */
 void h5u_error_text(char *buf, size_t len);
 
-/* A file-access property list for libsph files (file locking that degrades
- * gracefully on file systems without lock support).  Close with H5Pclose. */
+/* A file-access property list for libsph files: the HDF5 1.8 file format
+ * (superblock v2 and v2 object headers, whose metadata carry checksums that
+ * HDF5 verifies on every read) and file locking that degrades gracefully on
+ * file systems without lock support.  Close with H5Pclose. */
 hid_t h5u_fapl(void);
+
+/* Before HDF5 parses anything: path must start with the HDF5 signature and a
+ * superblock of version >= 2 (what h5u_fapl writes).  HDF5 1.10 does not
+ * survive every damaged metadata block of the older, checksum-free formats
+ * (ASan finds heap overflows in its attribute decoding), so libsph only
+ * hands it files whose metadata it can verify.  Returns SPH_OK,
+ * SPH_ERR_IO (unreadable) or SPH_ERR_FORMAT, with a reason in why. */
+int h5u_check_file(const char *path, char *why, size_t whylen);
 
 /* Create group name in loc without modification times, so that the same
  * state always gives the same bytes (< 0 on failure, reason in why). */
@@ -79,8 +89,10 @@ int h5u_write_attr_double(hid_t obj, const char *name, double value, char *why,
                           size_t whylen);
 int h5u_write_attr_long(hid_t obj, const char *name, long value, char *why,
                         size_t whylen);
-/* Fixed- or variable-length string into buf (len bytes, NUL-terminated);
- * H5U_ESHAPE if it does not fit or is not a scalar string. */
+/* A fixed-length string into buf (len bytes, NUL-terminated); H5U_ESHAPE if
+ * it does not fit, is not a scalar string, or is variable-length (those are
+ * read from HDF5's global heap, which a damaged file can send into an
+ * endless loop in HDF5 1.10). */
 int h5u_read_attr_string(hid_t obj, const char *name, char *buf, size_t len,
                          char *why, size_t whylen);
 /* A scalar integer or float attribute as double. */
@@ -89,8 +101,6 @@ int h5u_read_attr_double(hid_t obj, const char *name, double *out, char *why,
 /* A scalar integer attribute as long. */
 int h5u_read_attr_long(hid_t obj, const char *name, long *out, char *why,
                        size_t whylen);
-/* Number of attributes of obj (< 0 on failure). */
-long h5u_attr_count(hid_t obj);
 
 /* ---- datasets: n (ncols == 0) or n x ncols, row-major ---- */
 int h5u_write_dataset_double(hid_t loc, const char *name, size_t n, size_t ncols,

@@ -16,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include "sim.h"
 #include "io/hdf5_util.h"
 
@@ -64,23 +63,9 @@ static int h5fail(reader *r, int h5rc)
 
 static int open_file(reader *r)
 {
-    struct stat st;
-    if (stat(r->path, &st) != 0)
-        return rfail(r, SPH_ERR_IO, "cannot open: %s", strerror(errno));
-    if (!S_ISREG(st.st_mode))
-        return rfail(r, SPH_ERR_IO, "cannot open: not a regular file");
-    FILE *fp = fopen(r->path, "rb");
-    if (!fp)
-        return rfail(r, SPH_ERR_IO, "cannot open: %s", strerror(errno));
-    fclose(fp);
-
-    htri_t is = H5Fis_hdf5(r->path);
-    if (is < 0) {
-        h5u_error_text(r->why, sizeof r->why);
-        return rfail(r, SPH_ERR_IO, "cannot read: %s", r->why);
-    }
-    if (is == 0)
-        return rfail(r, SPH_ERR_FORMAT, "not an HDF5 file");
+    int rc = h5u_check_file(r->path, r->why, sizeof r->why);
+    if (rc)
+        return rfail(r, rc, "%s", r->why);
     hid_t fapl = h5u_fapl();
     if (fapl >= 0)
         r->file = H5Fopen(r->path, H5F_ACC_RDONLY, fapl);

@@ -144,14 +144,9 @@ static int write_grid(xdmf_ctx *x, FILE *fp, size_t index, const char *path,
     int rc = SPH_OK;
     hid_t file = H5I_INVALID_HID, hg = H5I_INVALID_HID, pg = H5I_INVALID_HID;
     hid_t zg = H5I_INVALID_HID;
-    htri_t is = H5Fis_hdf5(path);
-    if (is <= 0) {
-        if (is < 0) {
-            h5u_error_text(why, sizeof why);
-            return xfail(x, SPH_ERR_IO, "snapshot '%s': cannot read: %s", path, why);
-        }
-        return xfail(x, SPH_ERR_FORMAT, "snapshot '%s': not an HDF5 file", path);
-    }
+    int chk = h5u_check_file(path, why, sizeof why);
+    if (chk)
+        return xfail(x, chk, "snapshot '%s': %s", path, why);
     hid_t fapl = h5u_fapl();
     if (fapl >= 0)
         file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
