@@ -33,4 +33,5 @@ endif
 
 test('c_example_installed', find_program('c/test_c_example.sh'),
      args: [meson.project_build_root(), meson.project_source_root()],
+     depends: [libsph, drop2d_c],   # meson test builds only what tests depend on
      suite: 'c', timeout: 300, is_parallel: false)

@@ -81,18 +81,19 @@ def test_non_finite_and_non_positive_rejected_by_libsph(fresh):
     still_usable(fresh)
 
 
-@pytest.mark.xfail(strict=True, reason="libsph: sph_add_particles accepts coincident "
-                   "particles (sph.h says it rejects them); sph_init catches them")
 def test_coincident_rejected_at_add(fresh):
     with pytest.raises(sph.ParticleError, match="coincide"):
         fresh.add_particles([[0.0, 0.0], [0.0, 0.0]], temperature=0.2)
     assert fresh.n == 0
 
 
-def test_coincident_caught_by_init(fresh):
-    fresh.add_particles([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]], temperature=0.2)
-    with pytest.raises(sph.ParticleError, match="coincide"):
-        fresh.init()
+def test_coincident_with_earlier_batch_rejected(fresh):
+    fresh.add_particles([[0.0, 0.0], [1.0, 0.0]], temperature=0.2)
+    with pytest.raises(sph.ParticleError, match="particles 1 and 2 coincide"):
+        fresh.add_particles([[1.0, 0.0]], temperature=0.2)
+    assert fresh.n == 2          # the earlier particles are kept, still usable
+    fresh.set(h=1.0)
+    fresh.init()
 
 
 @pytest.mark.parametrize("kw,cls,code,words", [
