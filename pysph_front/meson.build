@@ -10,28 +10,11 @@
 # case files), so PYTHONPATH=build imports it without installing.
 fs = import('fs')
 
-py_sources = files(
-  '__init__.py',
-  '__main__.py',
-  '_native.py',
-  'analysis.py',
-  'case.py',
-  'case_build.py',
-  'case_schema.py',
-  'cli.py',
-  'errors.py',
-  'history.py',
-  'lattice.py',
-  'plots.py',
-  'progress.py',
-  'runner.py',
-  'shapes.py',
-  'simulation.py',
-  'snapshots.py',
-  'summary.py',
-  'tables.py',
-  'velocity.py',
-)
+# Every .py file of the package, found at configure time (adding a module is
+# adding a file and `meson setup --reconfigure`).
+py_glob = 'import pathlib, sys; print("\\n".join(sorted(p.name for p in pathlib.Path(sys.argv[1]).glob("*.py") if p.name != "_build_cffi.py")))'
+py_sources = files(run_command(python, '-c', py_glob, meson.current_source_dir(),
+  check: true).stdout().strip().split('\n'))
 
 cffi_c = custom_target('libsph_cffi_c',
   input: ['_build_cffi.py', '_libsph.cdef'],
@@ -58,3 +41,4 @@ foreach f : py_sources
 endforeach
 
 subdir('cases')
+subdir('validation')

@@ -25,6 +25,20 @@ slow_python_tests = {
   'install': 'test_slow_install.py',
 }
 
+# Validation tests (issue 4, 5): test_validation_*.py run in 'python',
+# test_slow_*.py beyond the two above in 'slow'; found at configure time.
+extra_tests = run_command(python, '-c',
+  'import pathlib, sys; print("\\n".join(sorted(p.name for p in pathlib.Path(sys.argv[1]).glob("test_*.py"))))',
+  meson.current_source_dir(), check: true).stdout().strip().split('\n')
+foreach file : extra_tests
+  stem = file.substring(5, -3)
+  if file.startswith('test_validation_')
+    python_tests += {stem: file}
+  elif file.startswith('test_slow_') and not slow_python_tests.values().contains(file)
+    slow_python_tests += {stem: file}
+  endif
+endforeach
+
 foreach name, file : python_tests
   test('py_' + name, python, args: pytest_args + [files(file)],
        env: pytest_env, suite: 'python', depends: pysph_build_tree,
