@@ -22,6 +22,9 @@ m_dep = cc.find_library('m', required: false)
 gsl_dep = dependency('gsl')
 hdf5_dep = dependency('hdf5', language: 'c')
 threads_dep = dependency('threads')
+# OpenMP threads in the pair passes (results independent of the thread count
+# to round-off, bit-for-bit reproducible for a fixed count).
+openmp_dep = dependency('openmp', required: get_option('openmp'))
 
 subdir('libsph')
 subdir('cases/c')

@@ -53,7 +53,7 @@ libsph_both = both_libraries('sph',
   sph_sources, kernel_builtin, eos_builtin,
   include_directories: [sph_inc, sph_src_inc],
   c_args: ['-DSPH_BUILDING_LIBRARY'],
-  dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep],
+  dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep, openmp_dep],
   gnu_symbol_visibility: 'hidden',
   link_args: cc.get_supported_link_arguments('-Wl,--version-script=' + sph_map),
   link_depends: sph_map,
@@ -69,12 +69,12 @@ libsph_static = libsph_both.get_static_lib()
 
 libsph_dep = declare_dependency(link_with: libsph, include_directories: sph_inc)
 libsph_static_dep = declare_dependency(link_with: libsph_static, include_directories: sph_inc,
-  dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep])
+  dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep, openmp_dep])
 # For the tests: the library's private headers too (white-box tests).
 # White-box tests call private functions, hidden in the shared library: they
 # link the static archive.
 libsph_private_dep = declare_dependency(link_with: libsph_static,
-  include_directories: [sph_inc, sph_src_inc], dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep])
+  include_directories: [sph_inc, sph_src_inc], dependencies: [gsl_dep, hdf5_dep, m_dep, threads_dep, openmp_dep])
 
 install_headers('include/sph/sph.h', 'include/sph/sph_plugin.h', subdir: 'sph')
 

@@ -9,10 +9,11 @@ c_tests = {
   'unsplit_eos': 'c/test_unsplit_eos.c',
   'heat_conduction': 'c/test_heat_conduction.c',
   'snapshot': 'c/test_snapshot.c',
+  'threads': 'c/test_threads.c',
 }
 foreach name, src : c_tests
   exe = executable('test_' + name, src, 'c/check.c',
-    dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep])
+    dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep, threads_dep])
   test(name, exe, suite: 'c', timeout: 300,
        workdir: meson.current_build_dir())
 endforeach

@@ -49,33 +49,40 @@ void grid_owned_order(const neighbour_grid *g, size_t n_owned, size_t *perm);
 #endif
 
 /*
- * Visit every unordered pair (i, j) of particles in the same or adjacent
- * cells once, calling PAIR(ctx, i, j) (a static inline function, so nothing
- * is called through a pointer).  Pairs of two halo particles (both indices
- * >= n_owned) are skipped: they contribute to no owned particle.
+ * Visit every unordered pair (i, j) with i in cell c and j in the same cell
+ * (after i) or in one of c's forward neighbour cells, calling
+ * PAIR(ctx, i, j) (a static inline function, so nothing is called through a
+ * pointer).  Over all cells that is every unordered pair of adjacent
+ * particles exactly once.  Pairs of two halo particles (both indices >=
+ * n_owned) are skipped: they contribute to no owned particle.
  */
-#define GRID_FOR_EACH_PAIR(g, n_owned, PAIR, ctx)                              \
+#define GRID_CELL_PAIRS(g, c, n_owned, PAIR, ctx)                              \
     do {                                                                       \
         const neighbour_grid *g_ = (g);                                        \
-        const size_t no_ = (n_owned);                                          \
-        for (size_t c_ = 0; c_ < g_->ncells; c_++) {                           \
-            const size_t b0_ = g_->cell_start[c_], b1_ = g_->cell_start[c_ + 1]; \
-            for (size_t u_ = b0_; u_ < b1_; u_++) {                            \
-                const size_t i_ = g_->order[u_];                               \
-                for (size_t w_ = u_ + 1; w_ < b1_; w_++) {                     \
+        const size_t c_ = (c), no_ = (n_owned);                                \
+        const size_t b0_ = g_->cell_start[c_], b1_ = g_->cell_start[c_ + 1];   \
+        for (size_t u_ = b0_; u_ < b1_; u_++) {                                \
+            const size_t i_ = g_->order[u_];                                   \
+            for (size_t w_ = u_ + 1; w_ < b1_; w_++) {                         \
+                const size_t j_ = g_->order[w_];                               \
+                if (i_ < no_ || j_ < no_)                                      \
+                    PAIR(ctx, i_, j_);                                         \
+            }                                                                  \
+            for (int s_ = 0; s_ < g_->cell_nnbr[c_]; s_++) {                   \
+                const size_t nc_ = g_->cell_nbr[c_ * SPH_HALF_STENCIL_MAX + (size_t)s_]; \
+                const size_t e0_ = g_->cell_start[nc_], e1_ = g_->cell_start[nc_ + 1]; \
+                for (size_t w_ = e0_; w_ < e1_; w_++) {                        \
                     const size_t j_ = g_->order[w_];                           \
                     if (i_ < no_ || j_ < no_)                                  \
                         PAIR(ctx, i_, j_);                                     \
                 }                                                              \
-                for (int s_ = 0; s_ < g_->cell_nnbr[c_]; s_++) {               \
-                    const size_t nc_ = g_->cell_nbr[c_ * SPH_HALF_STENCIL_MAX + (size_t)s_]; \
-                    const size_t e0_ = g_->cell_start[nc_], e1_ = g_->cell_start[nc_ + 1]; \
-                    for (size_t w_ = e0_; w_ < e1_; w_++) {                    \
-                        const size_t j_ = g_->order[w_];                       \
-                        if (i_ < no_ || j_ < no_)                              \
-                            PAIR(ctx, i_, j_);                                 \
-                    }                                                          \
-                }                                                              \
             }                                                                  \
         }                                                                      \
+    } while (0)
+
+/* Every unordered pair once, serially. */
+#define GRID_FOR_EACH_PAIR(g, n_owned, PAIR, ctx)                              \
+    do {                                                                       \
+        for (size_t cell_ = 0; cell_ < (g)->ncells; cell_++)                   \
+            GRID_CELL_PAIRS(g, cell_, n_owned, PAIR, ctx);                     \
     } while (0)

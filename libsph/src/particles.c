@@ -301,3 +301,30 @@ SPH_API size_t sph_count(const sph_sim *sim)
 {
     return sim ? sim->n_owned : 0;
 }
+
+/* ---- thread accumulation copies ----------------------------------------- */
+
+int thread_buffers_reserve(sph_sim *sim, int nthreads)
+{
+    if (nthreads > SPH_MAX_THREADS)
+        return SPH_ERR_RANGE;
+    size_t len = SPH_PASS_MAX_FIELDS * (sim->n_owned > 0 ? sim->n_owned : 1);
+    if (len > sim->thread_buf_len)
+        thread_buffers_free(sim);
+    for (int t = sim->thread_buf_count; t < nthreads - 1; t++) {
+        sim->thread_buf[t] = malloc(len * sizeof(double));
+        if (!sim->thread_buf[t])
+            return SPH_ERR_NOMEM;
+        sim->thread_buf_count = t + 1;
+        sim->thread_buf_len = len;
+    }
+    return SPH_OK;
+}
+
+void thread_buffers_free(sph_sim *sim)
+{
+    for (int t = 0; t < sim->thread_buf_count; t++)
+        free(sim->thread_buf[t]);
+    sim->thread_buf_count = 0;
+    sim->thread_buf_len = 0;
+}

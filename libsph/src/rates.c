@@ -16,8 +16,20 @@
 #include <math.h>
 #include <string.h>
 #include "sim.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* Where a pass accumulates its sums: the particle arrays themselves, or a
+ * thread's private copies (reduced in thread order afterwards, so a fixed
+ * thread count gives bit-for-bit the same result every run). */
+typedef struct pass_out {
+    double *rhoH, *nnb, *drho, *wsum;
+    double *S[9], *q[3], *a[3], *de;
+} pass_out;
 
 typedef struct pass_ctx {
+    pass_out o;
     int dim;
     size_t no;                    /* owned particles: i < no gets rates */
     const kernel_sampled *wh, *wH;
@@ -43,6 +55,18 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->r2H = c->cohesive ? sim->wH.radius2 : 0.0;
     c->r2max = fmax(c->r2h, c->r2H);
     c->pa = &sim->pa;
+    particle_arrays *pa = &sim->pa;
+    c->o.rhoH = pa->rhoH;
+    c->o.nnb = pa->nnb;
+    c->o.drho = pa->drho;
+    c->o.wsum = pa->wsum;
+    for (int k = 0; k < 9; k++)
+        c->o.S[k] = pa->S[k];
+    for (int d = 0; d < 3; d++) {
+        c->o.q[d] = pa->q[d];
+        c->o.a[d] = pa->a[d];
+    }
+    c->o.de = pa->de;
     c->summation = sim->opt.density != DENSITY_CONTINUITY;
     c->normalized = sim->opt.density == DENSITY_NORMALIZED;
     c->continuity = sim->opt.density == DENSITY_CONTINUITY;
@@ -89,24 +113,27 @@ static inline void density_pair(pass_ctx *c, size_t i, size_t j)
     double r = sqrt(r2);
     if (c->cohesive && r2 < c->r2H) {
         double w = kernel_sampled_w(c->wH, r);
-        if (ai) pa->rhoH[i] += pa->m[j] * w;
-        if (aj) pa->rhoH[j] += pa->m[i] * w;
+        if (ai) c->o.rhoH[i] += pa->m[j] * w;
+        if (aj) c->o.rhoH[j] += pa->m[i] * w;
     }
     if (r2 < c->r2h) {
-        if (ai) pa->nnb[i] += 1.0;
-        if (aj) pa->nnb[j] += 1.0;
+        if (ai) c->o.nnb[i] += 1.0;
+        if (aj) c->o.nnb[j] += 1.0;
         if (c->summation) {
             double w = kernel_sampled_w(c->wh, r);
             /* numerator in drho (unused by summation), denominator in wsum */
-            if (ai) pa->drho[i] += pa->m[j] * w;
-            if (aj) pa->drho[j] += pa->m[i] * w;
+            if (ai) c->o.drho[i] += pa->m[j] * w;
+            if (aj) c->o.drho[j] += pa->m[i] * w;
             if (c->normalized) {
-                if (ai) pa->wsum[i] += pa->m[j] / pa->rho[j] * w;
-                if (aj) pa->wsum[j] += pa->m[i] / pa->rho[i] * w;
+                if (ai) c->o.wsum[i] += pa->m[j] / pa->rho[j] * w;
+                if (aj) c->o.wsum[j] += pa->m[i] / pa->rho[i] * w;
             }
         }
     }
 }
+
+typedef enum pass_kind { PASS_DENSITY, PASS_GRADIENT, PASS_FORCE } pass_kind;
+static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind);
 
 /* force_summation: compute rho by summation whatever the option (init). */
 static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
@@ -128,7 +155,7 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
                 pa->wsum[i] = pa->m[i] / pa->rho[i] * w0h;
         }
     }
-    GRID_FOR_EACH_PAIR(&sim->grid, no, density_pair, c);
+    run_pass(sim, c, PASS_DENSITY);
     if (c->summation) {
         for (size_t i = 0; i < no; i++) {
             pa->rho[i] = c->normalized ? pa->drho[i] / pa->wsum[i] : pa->drho[i];
@@ -163,23 +190,23 @@ static inline void gradient_pair(pass_ctx *c, size_t i, size_t j)
         udotg += du[d] * g[d];
     }
     if (c->continuity) {
-        if (ai) pa->drho[i] += pa->m[j] * udotg;
-        if (aj) pa->drho[j] += pa->m[i] * udotg;
+        if (ai) c->o.drho[i] += pa->m[j] * udotg;
+        if (aj) c->o.drho[j] += pa->m[i] * udotg;
     }
     /* (grad u)_a^{kl} += (m_b/rho_b) (u_b - u_a)^k g_l, the same form for b */
     double vi = pa->m[j] / pa->rho[j], vj = pa->m[i] / pa->rho[i];
     for (int k = 0; k < dim; k++)
         for (int l = 0; l < dim; l++) {
             double t = -du[k] * g[l];
-            if (ai) pa->S[k * dim + l][i] += vi * t;
-            if (aj) pa->S[k * dim + l][j] += vj * t;
+            if (ai) c->o.S[k * dim + l][i] += vi * t;
+            if (aj) c->o.S[k * dim + l][j] += vj * t;
         }
     if (c->two_step) {
         /* q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g ; q_b has the same form */
         double dT = pa->T[j] - pa->T[i];
         for (int d = 0; d < dim; d++) {
-            if (ai) pa->q[d][i] -= c->kappa * vi * dT * g[d];
-            if (aj) pa->q[d][j] -= c->kappa * vj * dT * g[d];
+            if (ai) c->o.q[d][i] -= c->kappa * vi * dT * g[d];
+            if (aj) c->o.q[d][j] -= c->kappa * vj * dT * g[d];
         }
     }
 }
@@ -303,14 +330,118 @@ static inline void force_pair(pass_ctx *c, size_t i, size_t j)
      * symmetric in a and b */
     if (ai) {
         for (int d = 0; d < dim; d++)
-            pa->a[d][i] += mj * acc[d];
-        pa->de[i] += mj * (work + heat);
+            c->o.a[d][i] += mj * acc[d];
+        c->o.de[i] += mj * (work + heat);
     }
     if (aj) {
         for (int d = 0; d < dim; d++)
-            pa->a[d][j] -= mi * acc[d];
-        pa->de[j] += mi * (work - heat);
+            c->o.a[d][j] -= mi * acc[d];
+        c->o.de[j] += mi * (work - heat);
     }
+}
+
+/* ---- pass execution: serial or OpenMP threads ------------------------------ */
+
+/* The output arrays a pass of this kind writes (pointers into o). */
+static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **f[])
+{
+    int n = 0;
+    if (kind == PASS_DENSITY) {
+        f[n++] = &o->rhoH;
+        f[n++] = &o->nnb;
+        if (c->summation) f[n++] = &o->drho;
+        if (c->normalized) f[n++] = &o->wsum;
+    } else if (kind == PASS_GRADIENT) {
+        if (c->continuity) f[n++] = &o->drho;
+        for (int k = 0; k < c->dim * c->dim; k++) f[n++] = &o->S[k];
+        if (c->two_step)
+            for (int d = 0; d < c->dim; d++) f[n++] = &o->q[d];
+    } else {
+        for (int d = 0; d < c->dim; d++) f[n++] = &o->a[d];
+        f[n++] = &o->de;
+    }
+    return n;
+}
+
+static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, size_t c0,
+                        size_t c1)
+{
+    const size_t no = c->no;
+    for (size_t cell = c0; cell < c1; cell++) {
+        if (kind == PASS_DENSITY)
+            GRID_CELL_PAIRS(g, cell, no, density_pair, c);
+        else if (kind == PASS_GRADIENT)
+            GRID_CELL_PAIRS(g, cell, no, gradient_pair, c);
+        else
+            GRID_CELL_PAIRS(g, cell, no, force_pair, c);
+    }
+}
+
+int sim_thread_count(const sph_sim *sim)
+{
+#ifdef _OPENMP
+    int t = (int)sim->par.threads;
+    return t > 0 ? t : omp_get_max_threads();
+#else
+    (void)sim;
+    return 1;
+#endif
+}
+
+static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
+{
+    const neighbour_grid *g = &sim->grid;
+    int nt = sim_thread_count(sim);
+    /* below a few cells per thread the fork costs more than it gains */
+    if (nt > 1 && g->ncells < (size_t)(4 * nt))
+        nt = 1;
+    if (nt > 1 && thread_buffers_reserve(sim, nt) != SPH_OK)
+        nt = 1; /* out of memory for the copies: run serially */
+    if (nt <= 1) {
+        serial_pass(g, c, kind, 0, g->ncells);
+        return;
+    }
+#ifdef _OPENMP
+    double **fields[24];
+    int nf = pass_fields(c, kind, &c->o, fields);
+    const size_t no = sim->n_owned;
+    double min_r2[SPH_MAX_THREADS];
+    size_t min_i[SPH_MAX_THREADS], min_j[SPH_MAX_THREADS];
+#pragma omp parallel num_threads(nt)
+    {
+        int t = omp_get_thread_num();
+        pass_ctx lc = *c;
+        if (t > 0) {
+            double **mine[24];
+            pass_fields(&lc, kind, &lc.o, mine);
+            for (int k = 0; k < nf; k++) {
+                *mine[k] = sim->thread_buf[t - 1] + (size_t)k * no;
+                memset(*mine[k], 0, no * sizeof(double));
+            }
+        }
+        /* contiguous blocks of cells per thread: a fixed partition */
+        size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
+        size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
+        if (c0 < c1)
+            serial_pass(g, &lc, kind, c0, c1);
+        min_r2[t] = lc.min_r2;
+        min_i[t] = lc.min_i;
+        min_j[t] = lc.min_j;
+#pragma omp barrier
+        /* reduce in thread order, in parallel over particles */
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < no; i++)
+            for (int tt = 1; tt < nt; tt++)
+                for (int k = 0; k < nf; k++)
+                    (*fields[k])[i] += sim->thread_buf[tt - 1][(size_t)k * no + i];
+    }
+    for (int t = 0; t < nt; t++)
+        if (min_r2[t] < c->min_r2) {
+            c->min_r2 = min_r2[t];
+            c->min_i = min_i[t];
+            c->min_j = min_j[t];
+        }
+#endif
 }
 
 /* ---- driver -------------------------------------------------------------- */
@@ -386,7 +517,7 @@ int rates_compute(sph_sim *sim)
         memset(pa->q[d], 0, no * sizeof(double));
     if (c.continuity)
         memset(pa->drho, 0, no * sizeof(double));
-    GRID_FOR_EACH_PAIR(&sim->grid, no, gradient_pair, &c);
+    run_pass(sim, &c, PASS_GRADIENT);
     finish_stress(sim, &c);
     for (int k = 0; k < dim * dim; k++)
         halos_copy(sim, pa->S[k]);
@@ -403,7 +534,7 @@ int rates_compute(sph_sim *sim)
     for (int d = 0; d < dim; d++)
         memset(pa->a[d], 0, no * sizeof(double));
     memset(pa->de, 0, no * sizeof(double));
-    GRID_FOR_EACH_PAIR(&sim->grid, no, force_pair, &c);
+    run_pass(sim, &c, PASS_FORCE);
     for (int d = 0; d < dim; d++)
         if (sim->par.g[d] != 0.0)
             for (size_t i = 0; i < no; i++)

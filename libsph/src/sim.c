@@ -50,6 +50,7 @@ SPH_API void sph_sim_destroy(sph_sim **simp)
     particles_free(&sim->pa);
     backup_free(&sim->backup);
     grid_free(&sim->grid);
+    thread_buffers_free(sim);
     kernel_sampled_free(&sim->wh);
     kernel_sampled_free(&sim->wH);
     free(sim->halo_src);

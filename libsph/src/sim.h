@@ -19,6 +19,9 @@
 #include "neighbours.h"
 
 #define SPH_ERRMSG_LEN 512
+#define SPH_MAX_THREADS 256
+/* most arrays one pass accumulates (gradient pass in 3D: drho, 9 S, 3 q) */
+#define SPH_PASS_MAX_FIELDS 13
 
 enum density_mode { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION, DENSITY_NORMALIZED };
 enum heat_flux_mode { HEAT_SINGLE_STEP = 0, HEAT_TWO_STEP, HEAT_NONE };
@@ -40,6 +43,7 @@ typedef struct sim_params {
     double av_alpha, av_beta;    /* Monaghan artificial viscosity          */
     double heat_eps;             /* 0.01 in r^2 + heat_eps h^2             */
     double resort_every;         /* steps between physical re-sorts        */
+    double threads;              /* OpenMP threads; 0 = OpenMP's default   */
 } sim_params;
 
 typedef struct sim_options {
@@ -103,6 +107,11 @@ struct sph_sim {
     double cv;                   /* de/dT of the EOS at the initial state  */
     int rho_given;               /* initial density set by the user        */
 
+    /* per-thread accumulation copies (threads 1..n-1), reduced in order */
+    double *thread_buf[SPH_MAX_THREADS];
+    int thread_buf_count;
+    size_t thread_buf_len;
+
     char errmsg[SPH_ERRMSG_LEN];
 };
 
@@ -130,6 +139,11 @@ void particles_free(particle_arrays *pa);
  * particle that goes to k).  Uses backup arrays as scratch. */
 int particles_permute(sph_sim *sim, const size_t *perm);
 int backup_save(sph_sim *sim);
+/* Accumulation copies for nthreads - 1 extra threads. */
+int thread_buffers_reserve(sph_sim *sim, int nthreads);
+void thread_buffers_free(sph_sim *sim);
+/* The thread count passes use (1 without OpenMP). */
+int sim_thread_count(const sph_sim *sim);
 void backup_restore(sph_sim *sim);
 void backup_free(state_backup *b);
 

@@ -113,10 +113,18 @@ hid_t h5u_fapl(void)
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     if (fapl < 0)
         return fapl;
+#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || \
+    H5_VERSION_GE(1, 12, 1)
     /* keep locking, but do not fail on file systems that cannot lock */
     H5Pset_file_locking(fapl, 1, 1);
+#endif
     /* 1.8 format: checksummed metadata, readable by HDF5 >= 1.8 */
-    if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
+#if H5_VERSION_GE(1, 10, 2)
+    herr_t bounds = H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+#else
+    herr_t bounds = H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+#endif
+    if (bounds < 0) {
         H5Pclose(fapl);
         return H5I_INVALID_HID;
     }

@@ -10,7 +10,6 @@
  * failure still hands back a (failed) handle whose sph_last_error says what
  * was wrong, except when out is NULL or memory ran out.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -131,8 +130,10 @@ static int read_header(reader *r, hid_t g, header *h)
     if (!isfinite(h->time))
         return rfail(r, SPH_ERR_FORMAT, "header time = %g, expected a finite number",
                      h->time);
-    if (!isfinite(h->dt) || h->dt < 0.0)
-        return rfail(r, SPH_ERR_FORMAT, "header dt = %g, expected finite and >= 0", h->dt);
+    /* dt is the last step taken (informational: stepping recomputes it);
+     * +inf is what an unconstrained adaptive step reports */
+    if (isnan(h->dt) || h->dt < 0.0)
+        return rfail(r, SPH_ERR_FORMAT, "header dt = %g, expected >= 0", h->dt);
     if (isnan(h->min_pair_distance) || h->min_pair_distance < 0.0)
         return rfail(r, SPH_ERR_FORMAT, "header min_pair_distance = %g, expected >= 0",
                      h->min_pair_distance);
@@ -292,6 +293,16 @@ static int check_values(reader *r, const char *name, const double *v, size_t cou
     return SPH_OK;
 }
 
+/* h5fail for an item of /State */
+static int state_fail(reader *r, int h5rc)
+{
+    char inner[SPH_ERRMSG_LEN];
+    snprintf(inner, sizeof inner, "%s", r->why);
+    if (snprintf(r->why, sizeof r->why, "/%s: %s", SNAP_STATE, inner) < 0)
+        r->why[0] = '\0';
+    return h5fail(r, h5rc);
+}
+
 static int read_state(reader *r, sph_sim *s)
 {
     size_t n = r->n, dim = (size_t)r->dim;
@@ -310,7 +321,7 @@ static int read_state(reader *r, sph_sim *s)
         hid_t d = h5u_open_dataset_checked(g, state_names[k], n, ncols, k == ST_ID,
                                            r->file_size, &st, r->why, sizeof r->why);
         if (d < 0) {
-            rc = h5fail(r, st);
+            rc = state_fail(r, st);
             goto done;
         }
         H5Dclose(d);
@@ -331,7 +342,7 @@ static int read_state(reader *r, sph_sim *s)
         int hr = h5u_read_dataset_double(g, state_names[k], n, dim, r->file_size, buf,
                                          r->why, sizeof r->why);
         if (hr) {
-            rc = h5fail(r, hr);
+            rc = state_fail(r, hr);
             goto done;
         }
         if ((rc = check_values(r, state_names[k], buf, n * dim, dim, 0)))
@@ -346,7 +357,7 @@ static int read_state(reader *r, sph_sim *s)
         int hr = h5u_read_dataset_double(g, state_names[k], n, 0, r->file_size, dst, r->why,
                                          sizeof r->why);
         if (hr) {
-            rc = h5fail(r, hr);
+            rc = state_fail(r, hr);
             goto done;
         }
         int positive = (k == ST_M || k == ST_RHO) ? 1 : k == ST_NNB ? -1 : 0;
@@ -356,13 +367,13 @@ static int read_state(reader *r, sph_sim *s)
     int hr = h5u_read_dataset_int64(g, state_names[ST_ID], n, 0, r->file_size, pa->id,
                                     r->why, sizeof r->why);
     if (hr) {
-        rc = h5fail(r, hr);
+        rc = state_fail(r, hr);
         goto done;
     }
     double cv = 0.0, as_wdx = 0.0;
     if ((hr = h5u_read_attr_double(g, "cv", &cv, r->why, sizeof r->why)) ||
         (hr = h5u_read_attr_double(g, "as_wdx", &as_wdx, r->why, sizeof r->why))) {
-        rc = h5fail(r, hr);
+        rc = state_fail(r, hr);
         goto done;
     }
     if (!isfinite(cv) || !isfinite(as_wdx) || cv < 0.0 || as_wdx < 0.0) {
@@ -417,37 +428,51 @@ static int load(reader *r, sph_sim **out)
     s->dt = h.dt;
     s->step = h.step;
     s->min_pair_distance = h.min_pair_distance;
-    char lib[SPH_ERRMSG_LEN];
-    if ((rc = sim_prepare(s))) {
-        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
-        rfail(r, rc, "restoring the set-up: %s", lib);
-        goto done;
-    }
-    /* densities within the EOS's range before the EOS sees them */
-    if (state_check(s, 0)) {
-        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
-        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected: %s", lib);
-        goto done;
-    }
-    /* the writer only ever stores states the EOS accepted */
-    if (eos_update(s)) {
-        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
-        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected by the EOS: %s", lib);
-        goto done;
-    }
-    if (state_check(s, 1)) {
-        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
-        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected: %s", lib);
-        goto done;
-    }
-    s->initialised = 1;
-    sim_clear_error(s);
 done:
     H5Gclose(hg);
     if (rc)
         sph_sim_destroy(&s);
     *out = s;
     return rc;
+}
+
+/* The part that runs table code (kernel sampling, EOS), outside the HDF5
+ * lock: a user table may take its time, or even write a snapshot. */
+static int finish(reader *r, sph_sim *s)
+{
+    int rc;
+    char lib[SPH_ERRMSG_LEN];
+    if ((rc = sim_prepare(s))) {
+        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
+        return rfail(r, rc, "restoring the set-up: %s", lib);
+    }
+    /* densities within the EOS's range before the EOS sees them */
+    for (size_t i = 0; i < r->n; i++)
+        if (!(s->pa.rho[i] < s->max_density)) {
+            rc = rfail(r, SPH_ERR_FORMAT,
+                       "State/rho[%zu] = %g is at or above the limit %g of EOS '%s'", i,
+                       s->pa.rho[i], s->max_density, sph_eos_name(s));
+            return rc;
+        }
+    if (state_check(s, 0)) {
+        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
+        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected: %s", lib);
+        return rc;
+    }
+    /* the writer only ever stores states the EOS accepted */
+    if (eos_update(s)) {
+        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
+        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected by the EOS: %s", lib);
+        return rc;
+    }
+    if (state_check(s, 1)) {
+        snprintf(lib, sizeof lib, "%s", sph_last_error(s));
+        rc = rfail(r, SPH_ERR_FORMAT, "stored state rejected: %s", lib);
+        return rc;
+    }
+    s->initialised = 1;
+    sim_clear_error(s);
+    return SPH_OK;
 }
 
 SPH_API int sph_read_snapshot(const char *path, sph_sim **out)
@@ -471,6 +496,8 @@ SPH_API int sph_read_snapshot(const char *path, sph_sim **out)
         if (r.file >= 0)
             H5Fclose(r.file);
         h5u_unlock(&guard);
+        if (rc == SPH_OK && (rc = finish(&r, s)) != SPH_OK)
+            sph_sim_destroy(&s);
     }
     if (rc == SPH_OK) {
         *out = s;

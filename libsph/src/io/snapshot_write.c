@@ -23,6 +23,11 @@
  *                       the artificial stress)
  *   /Xdmf/zeros         1D only: n zeros, the Y and Z of the XDMF geometry
  *
+ * Strings are fixed-length UTF-8 (h5py reads them as bytes), integers int64.
+ * The file uses the HDF5 1.8 format (superblock v2, checksummed metadata:
+ * the reader refuses anything older, see h5u_check_file) and stores no
+ * modification times, so the same state always gives the same bytes.
+ *
  * The file is written as "<path>.tmp", flushed, closed (and fsync'ed), then
  * renamed over path: a crash or a failure never leaves a half-written file
  * under path, and a failed overwrite leaves the old snapshot intact.

@@ -111,7 +111,7 @@ static void data_item(FILE *fp, size_t n, size_t ncols, size_t precision,
 }
 
 /* Open a float dataset of the expected shape; its element size into *prec.
- * 0: present, 1: absent, < 0: error (message set). */
+ * 0: present, 1: absent, -SPH_ERR_FORMAT: anything else (message set). */
 static int float_dataset(xdmf_ctx *x, hid_t loc, const char *group, const char *name,
                          size_t n, size_t ncols, size_t *prec, const char *snap)
 {
@@ -121,7 +121,7 @@ static int float_dataset(xdmf_ctx *x, hid_t loc, const char *group, const char *
     if (d < 0) {
         if (st == H5U_EMISSING)
             return 1;
-        return xfail(x, SPH_ERR_FORMAT, "snapshot '%s': /%s: %s", snap, group, why);
+        return -xfail(x, SPH_ERR_FORMAT, "snapshot '%s': /%s: %s", snap, group, why);
     }
     hid_t t = H5Dget_type(d);
     size_t size = t >= 0 ? H5Tget_size(t) : 0;
@@ -129,8 +129,9 @@ static int float_dataset(xdmf_ctx *x, hid_t loc, const char *group, const char *
         H5Tclose(t);
     H5Dclose(d);
     if (size != 4 && size != 8)
-        return xfail(x, SPH_ERR_FORMAT, "snapshot '%s': /%s/%s is neither float32 nor float64",
-                     snap, group, name);
+        return -xfail(x, SPH_ERR_FORMAT,
+                      "snapshot '%s': /%s/%s is neither float32 nor float64", snap, group,
+                      name);
     *prec = size;
     return 0;
 }
@@ -189,8 +190,8 @@ static int write_grid(xdmf_ctx *x, FILE *fp, size_t index, const char *path,
     }
     int got = float_dataset(x, pg, SNAP_PARTICLES, "position", un, ud, &prec, path);
     if (got != 0) {
-        rc = got < 0 ? got : xfail(x, SPH_ERR_FORMAT, "snapshot '%s' has no /%s/position",
-                                   path, SNAP_PARTICLES);
+        rc = got < 0 ? -got : xfail(x, SPH_ERR_FORMAT, "snapshot '%s' has no /%s/position",
+                                    path, SNAP_PARTICLES);
         goto done;
     }
 
@@ -206,7 +207,7 @@ static int write_grid(xdmf_ctx *x, FILE *fp, size_t index, const char *path,
         got = zg < 0 ? 1
                      : float_dataset(x, zg, SNAP_XDMF, SNAP_XDMF_ZEROS, un, 0, &zprec, path);
         if (got != 0) {
-            rc = got < 0 ? got
+            rc = got < 0 ? -got
                          : xfail(x, SPH_ERR_FORMAT, "1D snapshot '%s' has no /%s/%s", path,
                                  SNAP_XDMF, SNAP_XDMF_ZEROS);
             goto done;
@@ -228,7 +229,7 @@ static int write_grid(xdmf_ctx *x, FILE *fp, size_t index, const char *path,
         size_t cols = (vector || nc > 1) ? nc : 0;
         got = float_dataset(x, pg, SNAP_PARTICLES, info->name, un, cols, &prec, path);
         if (got < 0) {
-            rc = got;
+            rc = -got;
             goto done;
         }
         if (got > 0)
