@@ -39,6 +39,7 @@ typedef struct pass_ctx {
     double kappa, heat_eps_h2;
     double as_eps, as_n, as_inv_wdx;
     double av_alpha, av_beta, h; int av;
+    double ac_alpha;
     double min_r2;
     size_t min_i, min_j;
 } pass_ctx;
@@ -80,6 +81,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->av_alpha = sim->par.av_alpha;
     c->av_beta = sim->par.av_beta;
     c->av = c->av_alpha > 0 || c->av_beta > 0;
+    c->ac_alpha = sim->par.ac_alpha;
     c->h = sim->par.h;
     c->min_r2 = HUGE_VAL;
     c->min_i = c->min_j = 0;
@@ -305,6 +307,13 @@ static inline void force_pair(pass_ctx *c, size_t i, size_t j)
                         ((r2 + c->heat_eps_h2) * pa->rho[i] * pa->rho[j]);
             heat += hq;
         }
+        if (c->ac_alpha > 0) {
+            /* Price (2008): de_a = sum m_b alpha_u v_sig (e_a - e_b)/rhobar dW/dr,
+             * v_sig = sqrt(|p_a - p_b| / rhobar); antisymmetric, conserves E */
+            double rhobar = 0.5 * (pa->rho[i] + pa->rho[j]);
+            double vsig = sqrt(fabs((pa->p[i] + pa->pc[i]) - (pa->p[j] + pa->pc[j])) / rhobar);
+            heat += c->ac_alpha * vsig * (pa->e[i] - pa->e[j]) * dw / rhobar;
+        }
         if (c->two_step) {
             double qg = 0.0;
             for (int d = 0; d < dim; d++)
@@ -392,7 +401,11 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
 {
     const neighbour_grid *g = &sim->grid;
     int nt = sim_thread_count(sim);
-    /* below a few cells per thread the fork costs more than it gains */
+    /* at least SPH_MIN_PARTICLES_PER_THREAD particles and a few cells per
+     * thread: below that the fork and the barriers cost more than they gain
+     * (and on a loaded machine, much more) */
+    if ((size_t)nt * SPH_MIN_PARTICLES_PER_THREAD > sim->n_total)
+        nt = (int)(sim->n_total / SPH_MIN_PARTICLES_PER_THREAD);
     if (nt > 1 && g->ncells < (size_t)(4 * nt))
         nt = 1;
     if (nt > 1 && thread_buffers_reserve(sim, nt) != SPH_OK)
@@ -530,6 +543,8 @@ int rates_compute(sph_sim *sim)
         halos_copy(sim, pa->R);
     if (c.av)
         halos_copy(sim, pa->cs);
+    if (c.ac_alpha > 0)
+        halos_copy(sim, pa->p);
 
     for (int d = 0; d < dim; d++)
         memset(pa->a[d], 0, no * sizeof(double));

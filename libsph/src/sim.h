@@ -20,6 +20,7 @@
 
 #define SPH_ERRMSG_LEN 512
 #define SPH_MAX_THREADS 256
+#define SPH_MIN_PARTICLES_PER_THREAD 500
 /* most arrays one pass accumulates (gradient pass in 3D: drho, 9 S, 3 q) */
 #define SPH_PASS_MAX_FIELDS 13
 
@@ -41,6 +42,7 @@ typedef struct sim_params {
     double thermostat_T, thermostat_every, thermostat_until, thermostat_tau;
     double artificial_stress, artificial_stress_n, artificial_stress_dx;
     double av_alpha, av_beta;    /* Monaghan artificial viscosity          */
+    double ac_alpha;             /* Price artificial conductivity          */
     double heat_eps;             /* 0.01 in r^2 + heat_eps h^2             */
     double resort_every;         /* steps between physical re-sorts        */
     double threads;              /* OpenMP threads; 0 = OpenMP's default   */

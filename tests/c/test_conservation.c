@@ -16,7 +16,8 @@ typedef struct block_case {
     const char *integrator;
     const char *periodic;
     const char *heat_flux;
-    double av_alpha;       /* Monaghan artificial viscosity (beta = 2 alpha) */
+    double av_alpha;       /* Monaghan artificial viscosity (beta = 2 alpha) and
+                              Price artificial conductivity, same alpha */
     double energy_bound;   /* bound on max |E(t) - E(0)| / sum m |e|; measured 1e-7..5e-6 */
 } block_case;
 
@@ -57,6 +58,7 @@ static sph_sim *make_block(const block_case *bc)
     CHECK_OK(sph_set_option(sim, "integrator", bc->integrator));
     CHECK_OK(sph_set_param(sim, "av_alpha", bc->av_alpha));
     CHECK_OK(sph_set_param(sim, "av_beta", 2.0 * bc->av_alpha));
+    CHECK_OK(sph_set_param(sim, "ac_alpha", bc->av_alpha));
     CHECK_OK(sph_set_option(sim, "heat_flux", bc->heat_flux));
     CHECK_OK(sph_set_option(sim, "periodic", bc->periodic));
     for (int d = 0; d < dim; d++) {

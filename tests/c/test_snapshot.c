@@ -567,6 +567,16 @@ static void test_crafted(void)
         sph_sim *s = NULL;
         long ids = h5_ids();
         int rc = sph_read_snapshot(bad, &s);
+        if (op == C_PARAM_MISSING) {
+            /* a parameter added to libsph after the file was written: the
+             * snapshot still reads, the parameter keeps its default */
+            double eta = -1.0;
+            CHECK_MSG(rc == SPH_OK, "crafted '%s': rc %d (%s)", craft_names[op], rc,
+                      sph_last_error(s));
+            CHECK(s && sph_get_param(s, "eta", &eta) == SPH_OK && eta == 0.0);
+            sph_sim_destroy(&s);
+            continue;
+        }
         int want = op == C_KERNEL_BOGUS ? SPH_ERR_UNKNOWN_KERNEL : SPH_ERR_FORMAT;
         CHECK_MSG(rc == want, "crafted '%s': rc %d, want %d (%s)", craft_names[op], rc, want,
                   sph_last_error(s));

@@ -12,7 +12,9 @@
 #include "check.h"
 #include "sph/sph.h"
 
-enum { NS = 24, N = NS * NS, STEPS = 100 };
+/* 1600 particles: enough for 3 threads (libsph runs serially below 500
+ * particles per thread) */
+enum { NS = 40, N = NS * NS, STEPS = 60 };
 
 static sph_sim *make(int threads)
 {

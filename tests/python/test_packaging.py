@@ -13,11 +13,18 @@ QUICKSTART = "bash tools/quickstart.sh"
 RUN_TESTS = "bash tools/run_tests.sh"
 
 
-def test_meson_lists_every_module():
+def test_meson_installs_every_module():
+    """pysph_front/meson.build globs the package's .py files at configure
+    time; the glob must cover every module and the validation package."""
     text = (ROOT / "pysph_front/meson.build").read_text()
-    listed = set(re.findall(r"'(\w+\.py)'", text)) - {"_build_cffi.py"}
+    assert "glob(\"*.py\")" in text and "py_sources" in text
+    assert "subdir('validation')" in text
+    import subprocess, sys
+    glob = re.search(r"py_glob = '(.*)'\n", text).group(1).replace("\\\\", "\\")
+    out = subprocess.run([sys.executable, "-c", glob, str(ROOT / "pysph_front")],
+                         capture_output=True, text=True, check=True).stdout.split()
     present = {p.name for p in (ROOT / "pysph_front").glob("*.py")} - {"_build_cffi.py"}
-    assert listed == present
+    assert set(out) == present
 
 
 def test_pyproject():

@@ -190,6 +190,15 @@ static int read_parameters(reader *r, sph_sim *s)
         /* copy: the key listing may depend on the selected EOS */
         char key[SNAP_MAX_NAME];
         snprintf(key, sizeof key, "%s", sph_param_key(s, k));
+        /* a parameter added to libsph after the snapshot was written keeps
+         * its default: old snapshots stay readable */
+        htri_t present = H5Aexists(g, key);
+        if (present < 0) {
+            rc = rfail(r, SPH_ERR_FORMAT, "parameter '%s' unreadable", key);
+            goto done;
+        }
+        if (present == 0)
+            continue;
         double v;
         int hr = h5u_read_attr_double(g, key, &v, r->why, sizeof r->why);
         if (hr) {
