@@ -10,6 +10,7 @@ c_tests = {
   'heat_conduction': 'c/test_heat_conduction.c',
   'snapshot': 'c/test_snapshot.c',
   'threads': 'c/test_threads.c',
+  'thermostat_force': 'c/test_thermostat_force.c',
 }
 foreach name, src : c_tests
   exe = executable('test_' + name, src, 'c/check.c',
