@@ -23,6 +23,14 @@
 /* Where a pass accumulates its sums: the particle arrays themselves, or a
  * thread's private copies (reduced in thread order afterwards, so a fixed
  * thread count gives bit-for-bit the same result every run). */
+/* The pair bodies must be inlined into the cell loops (ARCHITECTURE
+ * convention 6); -O2 alone declines for bodies this size. */
+#if defined(__GNUC__)
+#define PAIR_INLINE static inline __attribute__((always_inline))
+#else
+#define PAIR_INLINE static inline
+#endif
+
 typedef struct pass_out {
     double *rhoH, *nnb, *drho, *wsum;
     double *S[9], *q[3], *a[3], *de;
@@ -87,10 +95,10 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->min_i = c->min_j = 0;
 }
 
-static inline double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3])
+PAIR_INLINE double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3], const int dim)
 {
     double r2 = 0.0;
-    for (int d = 0; d < c->dim; d++) {
+    for (int d = 0; d < dim; d++) {
         dx[d] = c->pa->x[d][i] - c->pa->x[d][j];
         r2 += dx[d] * dx[d];
     }
@@ -99,10 +107,10 @@ static inline double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3]
 
 /* ---- pass 1: densities --------------------------------------------------- */
 
-static inline void density_pair(pass_ctx *c, size_t i, size_t j)
+PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, const int dim)
 {
     double dx[3];
-    double r2 = pair_r2(c, i, j, dx);
+    double r2 = pair_r2(c, i, j, dx, dim);
     if (r2 >= c->r2max)
         return;
     if (r2 < c->min_r2) {
@@ -175,14 +183,14 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
 
 /* ---- pass 2: velocity gradient, continuity, two-step heat flux ---------- */
 
-static inline void gradient_pair(pass_ctx *c, size_t i, size_t j)
+PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
 {
     double dx[3];
-    double r2 = pair_r2(c, i, j, dx);
+    double r2 = pair_r2(c, i, j, dx, dim);
     if (r2 >= c->r2h || r2 == 0.0)
         return;
     particle_arrays *pa = c->pa;
-    const int ai = i < c->no, aj = j < c->no, dim = c->dim;
+    const int ai = i < c->no, aj = j < c->no;
     double r = sqrt(r2), w, dw;
     kernel_sampled_eval(c->wh, r, &w, &dw);
     double f = dw / r, g[3], du[3], udotg = 0.0;
@@ -246,14 +254,14 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
 
 /* ---- pass 3: momentum and energy ----------------------------------------- */
 
-static inline void force_pair(pass_ctx *c, size_t i, size_t j)
+PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim)
 {
     double dx[3];
-    double r2 = pair_r2(c, i, j, dx);
+    double r2 = pair_r2(c, i, j, dx, dim);
     if (r2 >= c->r2max || r2 == 0.0)
         return;
     particle_arrays *pa = c->pa;
-    const int ai = i < c->no, aj = j < c->no, dim = c->dim;
+    const int ai = i < c->no, aj = j < c->no;
     const double mi = pa->m[i], mj = pa->m[j];
     double r = sqrt(r2), du[3];
     for (int d = 0; d < dim; d++)
@@ -372,18 +380,46 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
     return n;
 }
 
+/* The pair bodies with the dimension as a compile-time constant: the loops
+ * over components unroll. */
+#define density_pair_1(c, i, j) density_pair(c, i, j, 1)
+#define density_pair_2(c, i, j) density_pair(c, i, j, 2)
+#define density_pair_3(c, i, j) density_pair(c, i, j, 3)
+#define gradient_pair_1(c, i, j) gradient_pair(c, i, j, 1)
+#define gradient_pair_2(c, i, j) gradient_pair(c, i, j, 2)
+#define gradient_pair_3(c, i, j) gradient_pair(c, i, j, 3)
+#define force_pair_1(c, i, j) force_pair(c, i, j, 1)
+#define force_pair_2(c, i, j) force_pair(c, i, j, 2)
+#define force_pair_3(c, i, j) force_pair(c, i, j, 3)
+
+#define DEFINE_CELL_RANGE_PASS(NAME, PAIR)                                       \
+    static void NAME(const neighbour_grid *g, pass_ctx *c, size_t c0, size_t c1) \
+    {                                                                            \
+        for (size_t cell = c0; cell < c1; cell++)                                \
+            GRID_CELL_PAIRS(g, cell, c->no, PAIR, c);                            \
+    }
+DEFINE_CELL_RANGE_PASS(density_cells_1, density_pair_1)
+DEFINE_CELL_RANGE_PASS(density_cells_2, density_pair_2)
+DEFINE_CELL_RANGE_PASS(density_cells_3, density_pair_3)
+DEFINE_CELL_RANGE_PASS(gradient_cells_1, gradient_pair_1)
+DEFINE_CELL_RANGE_PASS(gradient_cells_2, gradient_pair_2)
+DEFINE_CELL_RANGE_PASS(gradient_cells_3, gradient_pair_3)
+DEFINE_CELL_RANGE_PASS(force_cells_1, force_pair_1)
+DEFINE_CELL_RANGE_PASS(force_cells_2, force_pair_2)
+DEFINE_CELL_RANGE_PASS(force_cells_3, force_pair_3)
+
+typedef void (*cell_range_pass)(const neighbour_grid *, pass_ctx *, size_t, size_t);
+/* one call per pass and thread, not per pair */
+static const cell_range_pass cell_passes[3][3] = {
+    {density_cells_1, density_cells_2, density_cells_3},
+    {gradient_cells_1, gradient_cells_2, gradient_cells_3},
+    {force_cells_1, force_cells_2, force_cells_3},
+};
+
 static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, size_t c0,
                         size_t c1)
 {
-    const size_t no = c->no;
-    for (size_t cell = c0; cell < c1; cell++) {
-        if (kind == PASS_DENSITY)
-            GRID_CELL_PAIRS(g, cell, no, density_pair, c);
-        else if (kind == PASS_GRADIENT)
-            GRID_CELL_PAIRS(g, cell, no, gradient_pair, c);
-        else
-            GRID_CELL_PAIRS(g, cell, no, force_pair, c);
-    }
+    cell_passes[kind][c->dim - 1](g, c, c0, c1);
 }
 
 int sim_thread_count(const sph_sim *sim)
