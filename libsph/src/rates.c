@@ -14,6 +14,7 @@
  * Notation: g = grad_a W_ab = W'(r) r_ab / r, u_ab = u_a - u_b.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "sim.h"
 #ifdef _OPENMP
@@ -50,7 +51,27 @@ typedef struct pass_ctx {
     double ac_alpha;
     double min_r2;
     size_t min_i, min_j;
+    int nt;                       /* threads of this evaluation            */
+    pair_list *list;              /* this thread's interacting pairs       */
+    int list_failed;              /* out of memory growing the list        */
 } pass_ctx;
+
+/* Threads for one rate evaluation: at least SPH_MIN_PARTICLES_PER_THREAD
+ * particles and a few cells per thread, since below that the fork and the
+ * barriers cost more than they gain (and on a loaded machine, much more). */
+static int pass_threads(sph_sim *sim)
+{
+    int nt = sim_thread_count(sim);
+    if ((size_t)nt * SPH_MIN_PARTICLES_PER_THREAD > sim->n_total)
+        nt = (int)(sim->n_total / SPH_MIN_PARTICLES_PER_THREAD);
+    if (nt > 1 && sim->grid.ncells < (size_t)(4 * nt))
+        nt = 1;
+    if (nt > SPH_MAX_THREADS)
+        nt = SPH_MAX_THREADS;
+    if (nt > 1 && thread_buffers_reserve(sim, nt) != SPH_OK)
+        nt = 1; /* out of memory for the copies: run serially */
+    return nt < 1 ? 1 : nt;
+}
 
 static void ctx_init(pass_ctx *c, sph_sim *sim)
 {
@@ -93,6 +114,8 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->h = sim->par.h;
     c->min_r2 = HUGE_VAL;
     c->min_i = c->min_j = 0;
+    c->nt = pass_threads(sim);
+    c->list = &sim->pairs[0];
 }
 
 PAIR_INLINE double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3], const int dim)
@@ -107,6 +130,24 @@ PAIR_INLINE double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3], 
 
 /* ---- pass 1: densities --------------------------------------------------- */
 
+PAIR_INLINE void pair_list_push(pass_ctx *c, size_t i, size_t j)
+{
+    pair_list *l = c->list;
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 4096;
+        uint32_t *ij = realloc(l->ij, 2 * cap * sizeof *ij);
+        if (!ij) {
+            c->list_failed = 1;
+            return;
+        }
+        l->ij = ij;
+        l->cap = cap;
+    }
+    l->ij[2 * l->n] = (uint32_t)i;
+    l->ij[2 * l->n + 1] = (uint32_t)j;
+    l->n++;
+}
+
 PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, const int dim)
 {
     double dx[3];
@@ -118,6 +159,7 @@ PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, const int dim)
         c->min_i = i;
         c->min_j = j;
     }
+    pair_list_push(c, i, j);
     particle_arrays *pa = c->pa;
     const int ai = i < c->no, aj = j < c->no;
     double r = sqrt(r2);
@@ -408,6 +450,26 @@ DEFINE_CELL_RANGE_PASS(force_cells_1, force_pair_1)
 DEFINE_CELL_RANGE_PASS(force_cells_2, force_pair_2)
 DEFINE_CELL_RANGE_PASS(force_cells_3, force_pair_3)
 
+#define DEFINE_LIST_PASS(NAME, PAIR)                                             \
+    static void NAME(pass_ctx *c)                                                \
+    {                                                                            \
+        const uint32_t *ij = c->list->ij;                                        \
+        for (size_t k = 0, n = c->list->n; k < n; k++)                           \
+            PAIR(c, ij[2 * k], ij[2 * k + 1]);                                   \
+    }
+DEFINE_LIST_PASS(gradient_list_1, gradient_pair_1)
+DEFINE_LIST_PASS(gradient_list_2, gradient_pair_2)
+DEFINE_LIST_PASS(gradient_list_3, gradient_pair_3)
+DEFINE_LIST_PASS(force_list_1, force_pair_1)
+DEFINE_LIST_PASS(force_list_2, force_pair_2)
+DEFINE_LIST_PASS(force_list_3, force_pair_3)
+
+typedef void (*list_pass)(pass_ctx *);
+static const list_pass list_passes[2][3] = {
+    {gradient_list_1, gradient_list_2, gradient_list_3},
+    {force_list_1, force_list_2, force_list_3},
+};
+
 typedef void (*cell_range_pass)(const neighbour_grid *, pass_ctx *, size_t, size_t);
 /* one call per pass and thread, not per pair */
 static const cell_range_pass cell_passes[3][3] = {
@@ -416,10 +478,17 @@ static const cell_range_pass cell_passes[3][3] = {
     {force_cells_1, force_cells_2, force_cells_3},
 };
 
+/* The density pass walks cells c0..c1 and records the interacting pairs;
+ * the later passes walk that record (the same pairs in the same order). */
 static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, size_t c0,
                         size_t c1)
 {
-    cell_passes[kind][c->dim - 1](g, c, c0, c1);
+    if (kind == PASS_DENSITY) {
+        c->list->n = 0;
+        cell_passes[kind][c->dim - 1](g, c, c0, c1);
+    } else {
+        list_passes[kind - 1][c->dim - 1](c);
+    }
 }
 
 int sim_thread_count(const sph_sim *sim)
@@ -436,17 +505,9 @@ int sim_thread_count(const sph_sim *sim)
 static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
 {
     const neighbour_grid *g = &sim->grid;
-    int nt = sim_thread_count(sim);
-    /* at least SPH_MIN_PARTICLES_PER_THREAD particles and a few cells per
-     * thread: below that the fork and the barriers cost more than they gain
-     * (and on a loaded machine, much more) */
-    if ((size_t)nt * SPH_MIN_PARTICLES_PER_THREAD > sim->n_total)
-        nt = (int)(sim->n_total / SPH_MIN_PARTICLES_PER_THREAD);
-    if (nt > 1 && g->ncells < (size_t)(4 * nt))
-        nt = 1;
-    if (nt > 1 && thread_buffers_reserve(sim, nt) != SPH_OK)
-        nt = 1; /* out of memory for the copies: run serially */
+    const int nt = c->nt;
     if (nt <= 1) {
+        c->list = &sim->pairs[0];
         serial_pass(g, c, kind, 0, g->ncells);
         return;
     }
@@ -460,6 +521,7 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
     {
         int t = omp_get_thread_num();
         pass_ctx lc = *c;
+        lc.list = &sim->pairs[t];
         if (t > 0) {
             double **mine[24];
             pass_fields(&lc, kind, &lc.o, mine);
@@ -471,11 +533,17 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
         /* contiguous blocks of cells per thread: a fixed partition */
         size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
         size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
+        if (kind == PASS_DENSITY)
+            lc.list->n = 0;
         if (c0 < c1)
             serial_pass(g, &lc, kind, c0, c1);
         min_r2[t] = lc.min_r2;
         min_i[t] = lc.min_i;
         min_j[t] = lc.min_j;
+        if (lc.list_failed) {
+#pragma omp atomic write
+            c->list_failed = 1;
+        }
 #pragma omp barrier
         /* reduce in thread order, in parallel over particles */
 #pragma omp for schedule(static)
@@ -507,6 +575,9 @@ static int neighbours_update(sph_sim *sim)
     int rc = halos_build(sim);
     if (rc)
         return rc;
+    if (sim->n_total > UINT32_MAX) /* pair lists hold 32-bit indices */
+        return sim_fail(sim, SPH_ERR_DOMAIN, "%zu particles with halos exceed 2^32 - 1",
+                        sim->n_total);
     rc = grid_build(&sim->grid, sim->dim, sim->n_total, sim->pa.x, interaction_radius(sim),
                     err, sizeof err);
     if (rc == SPH_ERR_NOMEM)
@@ -534,6 +605,8 @@ int rates_density(sph_sim *sim, int force_summation)
     pass_ctx c;
     ctx_init(&c, sim);
     pass_density(sim, &c, force_summation);
+    if (c.list_failed)
+        return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for the pair list");
     return SPH_OK;
 }
 
@@ -549,6 +622,9 @@ int rates_compute(sph_sim *sim)
     ctx_init(&c, sim);
 
     pass_density(sim, &c, 0);
+    if (c.list_failed)
+        return sim_fail(sim, SPH_ERR_NOMEM, "step %ld: out of memory for the pair list",
+                        sim->step);
     if (c.summation)
         halos_copy(sim, pa->rho);
     halos_copy(sim, pa->rhoH);

@@ -51,6 +51,8 @@ SPH_API void sph_sim_destroy(sph_sim **simp)
     backup_free(&sim->backup);
     grid_free(&sim->grid);
     thread_buffers_free(sim);
+    for (int t = 0; t < SPH_MAX_THREADS; t++)
+        free(sim->pairs[t].ij);
     kernel_sampled_free(&sim->wh);
     kernel_sampled_free(&sim->wH);
     free(sim->halo_src);
@@ -179,6 +181,10 @@ int sim_prepare(sph_sim *sim)
     sim->max_density = sim->eos->max_density
                            ? sim->eos->max_density(sim->eos, sim->eos_params)
                            : HUGE_VAL;
+    /* NaN is the one failure value a double-returning slot has */
+    if (isnan(sim->max_density))
+        return sim_fail(sim, SPH_ERR_CALLBACK, "EOS '%s': max_density function failed (NaN)",
+                        sim->eos->name);
     if (!(sim->max_density > 0))
         sim->max_density = HUGE_VAL;
     return SPH_OK;

@@ -69,6 +69,14 @@ typedef struct particle_arrays {
     int64_t *id;                 /* order of addition                      */
 } particle_arrays;
 
+/* Interacting pairs (closer than the longest interaction radius) found by
+ * the density pass of one thread, as index pairs in cell-loop order; the
+ * gradient and force passes walk this list instead of the cells. */
+typedef struct pair_list {
+    uint32_t *ij;                /* i0, j0, i1, j1, ...                    */
+    size_t n, cap;               /* pairs held, capacity in pairs          */
+} pair_list;
+
 /* A copy of the integrated state, to restore the last good step. */
 typedef struct state_backup {
     size_t cap;
@@ -113,6 +121,7 @@ struct sph_sim {
     double *thread_buf[SPH_MAX_THREADS];
     int thread_buf_count;
     size_t thread_buf_len;
+    pair_list pairs[SPH_MAX_THREADS]; /* one per thread of the last passes */
 
     char errmsg[SPH_ERRMSG_LEN];
 };
