@@ -92,11 +92,12 @@ static int leapfrog_step(sph_sim *sim, double dt)
     const size_t n = sim->n_owned;
     const int dim = sim->dim, cont = sim->opt.density == DENSITY_CONTINUITY;
     const double half = 0.5 * dt;
-    /* drift with the half-kicked velocity; rates at x^{n+1} see v, e, rho
-     * predicted to the full step with the old rates */
+    /* drift with the half-kicked velocity (plus the XSPH correction, zero
+     * when off); rates at x^{n+1} see v, e, rho predicted to the full step
+     * with the old rates */
     for (int d = 0; d < dim; d++)
         for (size_t i = 0; i < n; i++) {
-            pa->x[d][i] = b->x[d][i] + dt * (b->v[d][i] + half * b->a[d][i]);
+            pa->x[d][i] = b->x[d][i] + dt * (b->v[d][i] + half * b->a[d][i] + b->xs[d][i]);
             pa->v[d][i] = b->v[d][i] + dt * b->a[d][i];
         }
     for (size_t i = 0; i < n; i++) {
@@ -129,7 +130,7 @@ static void advance_from_start(sph_sim *sim, double dt)
      * left in pa->v: copy it before overwriting */
     for (int d = 0; d < sim->dim; d++)
         for (size_t i = 0; i < n; i++) {
-            double vmid = pa->v[d][i];
+            double vmid = pa->v[d][i] + pa->xs[d][i];
             pa->x[d][i] = b->x[d][i] + dt * vmid;
             pa->v[d][i] = b->v[d][i] + dt * pa->a[d][i];
         }
@@ -151,7 +152,7 @@ static int midpoint_step(sph_sim *sim, double dt)
     const double half = 0.5 * dt;
     for (int d = 0; d < sim->dim; d++)
         for (size_t i = 0; i < n; i++) {
-            pa->x[d][i] = b->x[d][i] + half * b->v[d][i];
+            pa->x[d][i] = b->x[d][i] + half * (b->v[d][i] + b->xs[d][i]);
             pa->v[d][i] = b->v[d][i] + half * b->a[d][i];
         }
     for (size_t i = 0; i < n; i++) {

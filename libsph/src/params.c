@@ -54,6 +54,7 @@ static const param_row param_table[] = {
     {"artificial_stress_dx", OFF(artificial_stress_dx), 0, INF, 0, 1, 0, 1, 0, "artificial stress spacing; 0 = (m/rho)^(1/d) at init"},
     {"av_alpha", OFF(av_alpha), 0, 100, 0, 0, 0, 0, 0, "Monaghan artificial viscosity alpha (linear); 0 = off"},
     {"av_beta", OFF(av_beta), 0, 100, 0, 0, 0, 0, 0, "Monaghan artificial viscosity beta (quadratic); 0 = off"},
+    {"xsph", OFF(xsph), 0, 1, 0, 0, 0, 0, 0, "XSPH epsilon: particles drift with v + eps sum m_b/rhobar (v_b - v_a) W; 0 = off"},
     {"ac_alpha", OFF(ac_alpha), 0, 100, 0, 0, 0, 0, 0, "Price (2008) artificial conductivity alpha_u, for shocks; 0 = off"},
     {"heat_eps", OFF(heat_eps), 0, 1, 1, 0, 0, 0, 0.01, "single-step heat flux: r^2 + heat_eps h^2"},
     {"threads", OFF(threads), 0, SPH_MAX_THREADS, 0, 0, 1, 0, 0, "OpenMP threads of the pair passes; 0 = OMP_NUM_THREADS / all cores"},

@@ -17,6 +17,7 @@ static int double_arrays(particle_arrays *pa, double **out[], int max)
         out[n++] = &pa->v[d];
         out[n++] = &pa->a[d];
         out[n++] = &pa->q[d];
+        out[n++] = &pa->xs[d];
     }
     double **scalars[] = {&pa->m, &pa->rho, &pa->rhoH, &pa->drho, &pa->e, &pa->de,
                           &pa->T, &pa->p, &pa->pc, &pa->cs, &pa->wsum, &pa->nnb, &pa->R};
@@ -75,6 +76,7 @@ static int backup_arrays(state_backup *b, double **out[])
         out[n++] = &b->x[d];
         out[n++] = &b->v[d];
         out[n++] = &b->a[d];
+        out[n++] = &b->xs[d];
     }
     out[n++] = &b->rho;
     out[n++] = &b->drho;
@@ -89,7 +91,7 @@ static int backup_reserve(sph_sim *sim, size_t cap)
     state_backup *b = &sim->backup;
     if (cap <= b->cap)
         return SPH_OK;
-    double **arr[16];
+    double **arr[24];
     int na = backup_arrays(b, arr);
     for (int k = 0; k < na; k++) {
         double *p = realloc(*arr[k], cap * sizeof(double));
@@ -107,7 +109,7 @@ static int backup_reserve(sph_sim *sim, size_t cap)
 
 void backup_free(state_backup *b)
 {
-    double **arr[16];
+    double **arr[24];
     int na = backup_arrays(b, arr);
     for (int k = 0; k < na; k++)
         free(*arr[k]);
@@ -124,6 +126,7 @@ static int state_arrays(particle_arrays *pa, double *out[])
         out[n++] = pa->x[d];
         out[n++] = pa->v[d];
         out[n++] = pa->a[d];
+        out[n++] = pa->xs[d];
     }
     out[n++] = pa->rho;
     out[n++] = pa->drho;
@@ -139,8 +142,8 @@ int backup_save(sph_sim *sim)
     int rc = backup_reserve(sim, n > 0 ? n : 1);
     if (rc)
         return rc;
-    double **dst[16];
-    double *src[16];
+    double **dst[24];
+    double *src[24];
     int na = backup_arrays(&sim->backup, dst);
     state_arrays(&sim->pa, src);
     for (int k = 0; k < na; k++)
@@ -155,8 +158,8 @@ int backup_save(sph_sim *sim)
 void backup_restore(sph_sim *sim)
 {
     size_t n = sim->n_owned;
-    double **src[16];
-    double *dst[16];
+    double **src[24];
+    double *dst[24];
     int na = backup_arrays(&sim->backup, src);
     state_arrays(&sim->pa, dst);
     for (int k = 0; k < na; k++)

@@ -34,7 +34,7 @@
 
 typedef struct pass_out {
     double *rhoH, *nnb, *drho, *wsum;
-    double *S[9], *q[3], *a[3], *de;
+    double *S[9], *q[3], *a[3], *de, *xs[3];
 } pass_out;
 
 typedef struct pass_ctx {
@@ -49,6 +49,7 @@ typedef struct pass_ctx {
     double as_eps, as_n, as_inv_wdx;
     double av_alpha, av_beta, h; int av;
     double ac_alpha;
+    double xsph;
     double min_r2;
     size_t min_i, min_j;
     int nt;                       /* threads of this evaluation            */
@@ -95,6 +96,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     for (int d = 0; d < 3; d++) {
         c->o.q[d] = pa->q[d];
         c->o.a[d] = pa->a[d];
+        c->o.xs[d] = pa->xs[d];
     }
     c->o.de = pa->de;
     c->summation = sim->opt.density != DENSITY_CONTINUITY;
@@ -111,6 +113,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->av_beta = sim->par.av_beta;
     c->av = c->av_alpha > 0 || c->av_beta > 0;
     c->ac_alpha = sim->par.ac_alpha;
+    c->xsph = sim->par.xsph;
     c->h = sim->par.h;
     c->min_r2 = HUGE_VAL;
     c->min_i = c->min_j = 0;
@@ -253,6 +256,14 @@ PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
             if (ai) c->o.S[k * dim + l][i] += vi * t;
             if (aj) c->o.S[k * dim + l][j] += vj * t;
         }
+    if (c->xsph > 0) {
+        /* XSPH (Monaghan 1989): drift correction eps m_b/rhobar (u_b - u_a) W */
+        double s = c->xsph * w / (0.5 * (pa->rho[i] + pa->rho[j]));
+        for (int d = 0; d < dim; d++) {
+            if (ai) c->o.xs[d][i] -= s * pa->m[j] * du[d];
+            if (aj) c->o.xs[d][j] += s * pa->m[i] * du[d];
+        }
+    }
     if (c->two_step) {
         /* q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g ; q_b has the same form */
         double dT = pa->T[j] - pa->T[i];
@@ -415,6 +426,8 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
         for (int k = 0; k < c->dim * c->dim; k++) f[n++] = &o->S[k];
         if (c->two_step)
             for (int d = 0; d < c->dim; d++) f[n++] = &o->q[d];
+        if (c->xsph > 0)
+            for (int d = 0; d < c->dim; d++) f[n++] = &o->xs[d];
     } else {
         for (int d = 0; d < c->dim; d++) f[n++] = &o->a[d];
         f[n++] = &o->de;
@@ -638,8 +651,10 @@ int rates_compute(sph_sim *sim)
 
     for (int k = 0; k < dim * dim; k++)
         memset(pa->S[k], 0, no * sizeof(double));
-    for (int d = 0; d < dim; d++)
+    for (int d = 0; d < dim; d++) {
         memset(pa->q[d], 0, no * sizeof(double));
+        memset(pa->xs[d], 0, no * sizeof(double));
+    }
     if (c.continuity)
         memset(pa->drho, 0, no * sizeof(double));
     run_pass(sim, &c, PASS_GRADIENT);

@@ -21,8 +21,9 @@
 #define SPH_ERRMSG_LEN 512
 #define SPH_MAX_THREADS 256
 #define SPH_MIN_PARTICLES_PER_THREAD 500
-/* most arrays one pass accumulates (gradient pass in 3D: drho, 9 S, 3 q) */
-#define SPH_PASS_MAX_FIELDS 13
+/* most arrays one pass accumulates (gradient pass in 3D: drho, 9 S, 3 q,
+ * 3 XSPH) */
+#define SPH_PASS_MAX_FIELDS 16
 
 enum density_mode { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION, DENSITY_NORMALIZED };
 enum heat_flux_mode { HEAT_SINGLE_STEP = 0, HEAT_TWO_STEP, HEAT_NONE };
@@ -42,6 +43,7 @@ typedef struct sim_params {
     double thermostat_T, thermostat_every, thermostat_until, thermostat_tau;
     double artificial_stress, artificial_stress_n, artificial_stress_dx;
     double av_alpha, av_beta;    /* Monaghan artificial viscosity          */
+    double xsph;                 /* XSPH epsilon (Monaghan 1989)           */
     double ac_alpha;             /* Price artificial conductivity          */
     double heat_eps;             /* 0.01 in r^2 + heat_eps h^2             */
     double resort_every;         /* steps between physical re-sorts        */
@@ -58,6 +60,7 @@ typedef struct sim_options {
 typedef struct particle_arrays {
     size_t cap;
     double *x[3], *v[3], *a[3];
+    double *xs[3];               /* XSPH drift correction (a rate, like a) */
     double *m, *rho, *rhoH, *drho, *e, *de;
     double *T, *p, *pc, *cs;     /* derived: temperature, short and
                                     cohesive pressure, sound speed          */
@@ -80,7 +83,7 @@ typedef struct pair_list {
 /* A copy of the integrated state, to restore the last good step. */
 typedef struct state_backup {
     size_t cap;
-    double *x[3], *v[3], *a[3], *rho, *drho, *e, *de, *rhoH;
+    double *x[3], *v[3], *a[3], *xs[3], *rho, *drho, *e, *de, *rhoH;
     int64_t *id;
     double time, dt;
     long step;

@@ -46,7 +46,8 @@ typedef struct drop_case {
     double dt;
     const char *periodic;
     int extras; /* 1: thermostat, two-step heat, summation density, artificial
-                   stress, gravity, frequent re-sorts; 2: the same with the
+                   stress, gravity, frequent re-sorts, XSPH, artificial
+                   viscosity and conductivity; 2: the same with the
                    normalised density */
 } drop_case;
 
@@ -105,6 +106,11 @@ static sph_sim *make_drop(const drop_case *dc)
         CHECK_OK(sph_set_param(sim, "artificial_stress", 0.2));
         CHECK_OK(sph_set_param(sim, "resort_every", 7));
         CHECK_OK(sph_set_param(sim, "g_y", -0.01));
+        /* dissipation options whose rates are integrator state (XSPH) or
+         * use halo copies (artificial viscosity and conductivity) */
+        CHECK_OK(sph_set_param(sim, "xsph", 0.5));
+        CHECK_OK(sph_set_param(sim, "av_alpha", 0.1));
+        CHECK_OK(sph_set_param(sim, "ac_alpha", 0.1));
     }
     CHECK_OK(sph_add_particles(sim, n, pos, vel, m, T));
     free(pos);

@@ -373,6 +373,37 @@ static int read_state(reader *r, sph_sim *s)
         if ((rc = check_values(r, state_names[k], dst, n, 0, positive)))
             goto done;
     }
+    /* the XSPH correction (a rate, like a); absent in files written before
+     * XSPH existed, which never had one */
+    htri_t has_xs = H5Lexists(g, "xs", H5P_DEFAULT);
+    if (has_xs < 0) {
+        rc = rfail(r, SPH_ERR_FORMAT, "State/xs unreadable");
+        goto done;
+    }
+    if (has_xs > 0) {
+        int st;
+        hid_t d = h5u_open_dataset_checked(g, "xs", n, dim, 0, r->file_size, &st, r->why,
+                                           sizeof r->why);
+        if (d < 0) {
+            rc = state_fail(r, st);
+            goto done;
+        }
+        H5Dclose(d);
+        int xr = h5u_read_dataset_double(g, "xs", n, dim, r->file_size, buf, r->why,
+                                         sizeof r->why);
+        if (xr) {
+            rc = state_fail(r, xr);
+            goto done;
+        }
+        if ((rc = check_values(r, "xs", buf, n * dim, dim, 0)))
+            goto done;
+        for (size_t i = 0; i < n; i++)
+            for (size_t d2 = 0; d2 < dim; d2++)
+                pa->xs[d2][i] = buf[i * dim + d2];
+    } else {
+        for (size_t d2 = 0; d2 < dim; d2++)
+            memset(pa->xs[d2], 0, n * sizeof(double));
+    }
     int hr = h5u_read_dataset_int64(g, state_names[ST_ID], n, 0, r->file_size, pa->id,
                                     r->why, sizeof r->why);
     if (hr) {

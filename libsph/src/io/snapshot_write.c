@@ -16,7 +16,7 @@
  *                       units and description
  *   /State/<array>      the integrator's state in its internal particle order,
  *                       so that sph_read_snapshot restarts bit for bit:
- *                       x, v, a (n x dim, row-major), m, rho, rhoH, drho, e,
+ *                       x, v, a, xs (n x dim, row-major), m, rho, rhoH, drho, e,
  *                       de, nnb (n) as float64, id (n, int64); attributes
  *                       cv and as_wdx (what sph_init derived from the initial
  *                       state: c_v for the conduction step limit, W(dx) of
@@ -185,8 +185,8 @@ static int write_state(writer *w, double *buf)
     struct {
         const char *name;
         double *const *comp;
-    } vec[3] = {{"x", pa->x}, {"v", pa->v}, {"a", pa->a}};
-    for (int k = 0; k < 3 && !rc; k++) {
+    } vec[4] = {{"x", pa->x}, {"v", pa->v}, {"a", pa->a}, {"xs", pa->xs}};
+    for (int k = 0; k < 4 && !rc; k++) {
         for (size_t i = 0; i < n; i++)
             for (size_t d = 0; d < dim; d++)
                 buf[i * dim + d] = vec[k].comp[d][i];
