@@ -34,6 +34,7 @@ sph_sources = files(
   'src/diagnostics.c',
   'src/kernels/kernel_registry.c',
   'src/kernels/kernel_sampled.c',
+  'src/kernels/tabulated.c',     # run-time tables from samples, not a built-in
   'src/eos/eos_registry.c',
   'src/eos/binodal.c',
   'src/io/hdf5_util.c',

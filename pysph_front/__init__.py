@@ -24,6 +24,7 @@ from .errors import (CaseError, CaseKeyError, CaseNotFoundError, CaseSyntaxError
 from .simulation import Simulation
 from .tables import (binodal, eos_info, eos_names, field_info, field_names, kernel_d2w,
                      kernel_dw, kernel_info, kernel_support, kernel_w, kernels, option_keys)
+from .user_tables import register_eos, register_kernel
 
 __version__ = _text(_lib.sph_version_string())
 #: SPH_VERSION_NUMBER of the sph.h the extension was compiled with
@@ -33,6 +34,7 @@ __all__ = [
     "Simulation", "load_case", "read_case", "find_case", "list_cases", "DEFAULT_CASE",
     "kernels", "kernel_info", "kernel_w", "kernel_dw", "kernel_d2w", "kernel_support",
     "eos_names", "eos_info", "field_names", "field_info", "option_keys", "binodal",
+    "register_eos", "register_kernel",
     "SphError", "ParameterError", "StateError", "ParticleError", "UnstableError",
     "NumericError", "SnapshotIOError", "TableError", "CaseError", "CaseKeyError",
     "CaseNotFoundError", "CaseSyntaxError", "CaseTypeError",

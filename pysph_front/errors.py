@@ -4,7 +4,16 @@ The status codes are libsph's ``enum sph_status`` (read from the compiled
 module, so they cannot drift); the message is ``sph_last_error(sim)``, the
 detail the library wrote (e.g. "parameter 'h' must be > 0, got -1").
 Subclasses group the codes a user would catch separately.
+
+An exception raised in a Python function that libsph calls back (a user
+EOS, pysph_front.user_tables) cannot cross the C frames: the callback keeps
+it here (store_callback_error) and returns failure, and when the libsph
+call returns, ``check`` raises that exception itself, chained from the
+SphError libsph reported (``raise exc from sph_error``), so ``except
+ValueError`` sees the user's own error.
 """
+import threading
+
 from ._native import ffi, lib, text
 
 #: status name -> code, e.g. STATUS["SPH_ERR_RANGE"] == 4
@@ -110,10 +119,54 @@ def make_error(code, message=""):
     return error_class(code)(code, message)
 
 
+# The exception a Python callback raised, per thread (libsph calls the EOS
+# in the thread that called it), until the libsph call returns.
+_callback = threading.local()
+
+
+def store_callback_error(exc):
+    """Keep exc, raised in a Python callback, for the libsph call that ran
+    the callback.  The first one wins: later ones are consequences (after a
+    failed step libsph restores the last state and calls the EOS again)."""
+    if getattr(_callback, "error", None) is None:
+        _callback.error = exc
+
+
+def callback_error_pending():
+    """Whether a callback exception waits to be raised in this thread."""
+    return getattr(_callback, "error", None) is not None
+
+
+def take_callback_error():
+    """The waiting callback exception (or None), cleared."""
+    exc = getattr(_callback, "error", None)
+    _callback.error = None
+    return exc
+
+
+def raise_error(code, message=""):
+    """Raise the SphError for code, or the waiting callback exception
+    chained from it (``__cause__`` is the SphError)."""
+    error = make_error(code, message)
+    pending = take_callback_error()
+    if pending is None:
+        raise error
+    pending.add_note(f"raised in a Python function called by libsph, which stopped with: "
+                     f"{error}")
+    raise pending from error
+
+
 def check(code, sim=None):
     """Raise the matching SphError if code != SPH_OK; the message is
-    sph_last_error(sim) (or sph_strerror(code) when there is none)."""
+    sph_last_error(sim) (or sph_strerror(code) when there is none).  A
+    waiting callback exception is raised instead, chained from it, and
+    raised even after SPH_OK (libsph ignored the failure) so it is never
+    lost."""
     if code == lib.SPH_OK:
+        pending = take_callback_error()
+        if pending is not None:
+            pending.add_note("raised in a Python function called by libsph")
+            raise pending
         return
     message = text(lib.sph_last_error(sim)) if sim is not None else ""
-    raise make_error(code, message)
+    raise_error(code, message)

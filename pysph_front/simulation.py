@@ -16,7 +16,7 @@ import os
 import numpy as np
 
 from ._native import ffi, lib, text
-from .errors import STATUS, ParticleError, check, make_error
+from .errors import STATUS, ParticleError, callback_error_pending, check, make_error, raise_error
 
 _OK = 0
 
@@ -77,7 +77,7 @@ class Simulation:
         if rc != _OK:
             message = text(lib.sph_last_error(pp[0])) if pp[0] != ffi.NULL else ""
             lib.sph_sim_destroy(pp)
-            raise make_error(rc, message)
+            raise_error(rc, message)   # a user EOS's own exception, if it raised
         self._pp = pp
         self._initialised = initialised
         self.case = None          # set by load_case: the Case it came from
@@ -119,7 +119,9 @@ class Simulation:
         return self._pp[0]
 
     def _check(self, rc):
-        if rc != _OK:
+        # a Python EOS callback may have raised during the call: check()
+        # raises that exception (chained from libsph's SphError)
+        if rc != _OK or callback_error_pending():
             check(rc, self._sim)
 
     def __repr__(self):

@@ -10,6 +10,7 @@ c_tests = {
   'heat_conduction': 'c/test_heat_conduction.c',
   'snapshot': 'c/test_snapshot.c',
   'threads': 'c/test_threads.c',
+  'user_tables': 'c/test_user_tables.c',
   'thermostat_force': 'c/test_thermostat_force.c',
 }
 foreach name, src : c_tests
@@ -37,3 +38,8 @@ test('c_example_installed', find_program('c/test_c_example.sh'),
      args: [meson.project_build_root(), meson.project_source_root()],
      depends: [libsph, drop2d_c],   # meson test builds only what tests depend on
      suite: 'c', timeout: 300, is_parallel: false)
+
+# The user-table example (cases/c/user_tables.c), in-tree: it checks itself
+# (user tables agree with the built-ins, a failing EOS function surfaces as
+# SPH_ERR_CALLBACK naming the EOS) and exits non-zero on a failed check.
+test('c_user_tables_example', user_tables_c, suite: 'c', timeout: 300)

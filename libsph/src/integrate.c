@@ -168,14 +168,14 @@ static int midpoint_step(sph_sim *sim, double dt)
     return evaluate(sim);
 }
 
-void thermostat_apply(sph_sim *sim)
+int thermostat_apply(sph_sim *sim)
 {
     const sim_params *p = &sim->par;
     if (sim->opt.thermostat == THERMOSTAT_NONE || !(sim->time < p->thermostat_until))
-        return;
+        return SPH_OK;
     long every = (long)p->thermostat_every;
     if (sim->step % every != 0)
-        return;
+        return SPH_OK;
     particle_arrays *pa = &sim->pa;
     const size_t n = sim->n_owned;
     if (sim->opt.thermostat == THERMOSTAT_ABSOLUTE) {
@@ -193,8 +193,8 @@ void thermostat_apply(sph_sim *sim)
             pa->T[i] *= lambda;
     }
     /* e follows T through the caloric EOS; p follows e */
-    if (eos_energy_from_temperature(sim) == SPH_OK)
-        eos_update(sim);
+    int rc = eos_energy_from_temperature(sim);
+    return rc ? rc : eos_update(sim);
 }
 
 int integrate_step(sph_sim *sim)
@@ -223,15 +223,21 @@ int integrate_step(sph_sim *sim)
         rc = eos_update(sim);
     if (rc == SPH_OK)
         rc = state_check(sim, 1);
+    if (rc == SPH_OK) {
+        sim->time += dt;
+        sim->dt = dt;
+        sim->step++;
+        rc = thermostat_apply(sim);
+    }
     if (rc) {
-        /* keep the last good state readable and steppable; keep the message */
+        /* keep the last good state readable and steppable, and the message
+         * of the failure (not that of re-deriving T and p from that state) */
+        char msg[SPH_ERRMSG_LEN];
+        memcpy(msg, sim->errmsg, sizeof msg);
         backup_restore(sim);
         eos_update(sim);
+        memcpy(sim->errmsg, msg, sizeof msg);
         return rc;
     }
-    sim->time += dt;
-    sim->dt = dt;
-    sim->step++;
-    thermostat_apply(sim);
     return SPH_OK;
 }

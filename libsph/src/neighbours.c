@@ -188,20 +188,23 @@ int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
         }
     }
     g->cell_size = radius;
-    double total = 1.0;
+    double total = 1.0, cells[3];
     for (int d = 0; d < 3; d++) {
-        g->origin[d] = lo[d];
-        double cells = d < dim ? floor((hi[d] - lo[d]) / radius) + 1.0 : 1.0;
-        total *= cells;
-        g->ncell[d] = (int64_t)cells;
+        cells[d] = d < dim ? floor((hi[d] - lo[d]) / radius) + 1.0 : 1.0;
+        total *= cells[d];
     }
-    /* keys must fit in 63 bits; a cloud this sparse means particles flew off */
+    /* keys must fit in 63 bits; a cloud this sparse means particles flew off
+     * (checked before the counts are cast: fuzz_params found a 1e23) */
     if (!(total < 4.0e18)) {
         snprintf(err, errlen,
                  "neighbour grid: particles spread over %.3g cells of size %g (extent "
                  "%g x %g x %g): the state has blown apart",
                  total, radius, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
         return SPH_ERR_DOMAIN;
+    }
+    for (int d = 0; d < 3; d++) {
+        g->origin[d] = lo[d];
+        g->ncell[d] = (int64_t)cells[d];
     }
     uint64_t max_key = 0;
     for (size_t i = 0; i < n; i++) {

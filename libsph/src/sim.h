@@ -190,7 +190,7 @@ void halos_copy(sph_sim *sim, double *arr);
 /* ---- integration (integrate.c) ---- */
 int integrate_step(sph_sim *sim);
 double timestep_compute(const sph_sim *sim);
-void thermostat_apply(sph_sim *sim);
+int thermostat_apply(sph_sim *sim);
 /* Blow-up check of owned particles: non-finite x, v, rho, e, density at or
  * beyond the EOS limit, and (check_T) non-positive or non-finite T.
  * Returns SPH_ERR_UNSTABLE with a message naming step, particle id and

@@ -347,7 +347,8 @@ static const sph_kernel_type user_quartic = {
     quartic_f,
     quartic_df,
     NULL,
-    NULL
+    NULL,
+    NULL, NULL, NULL
 };
 
 /* Differences of f' with step ~6e-6: error ~1e-10 of the scale. */
@@ -520,11 +521,30 @@ static void check_register_full(void)
         else if (strstr(err, "at most") != NULL)
             refused++;
     }
-    /* user_quartic already holds one of the 64 places */
-    CHECK_MSG(accepted == 63 && refused == 7, "accepted %d, refused %d", accepted, refused);
-    CHECK(sph_kernel_count() == n0 + 63);
-    CHECK(sph_kernel_find("test_many_62") == &many[62]);
-    CHECK(sph_kernel_find("test_many_63") == NULL);
+    /* user_quartic and the two tabulated kernels already hold 3 of the 64 */
+    CHECK_MSG(accepted == 61 && refused == 9, "accepted %d, refused %d", accepted, refused);
+    CHECK(sph_kernel_count() == n0 + 61);
+    CHECK(sph_kernel_find("test_many_60") == &many[60]);
+    CHECK(sph_kernel_find("test_many_61") == NULL);
+}
+
+/* Tabulated copies (sph_kernel_tabulated_new: version-2 _ctx slots) join
+ * the registry, so the generic checks below cover that path too. */
+static void register_tabulated(const char *builtin, const char *name, size_t n)
+{
+    static double f[1024];
+    const sph_kernel_type *k = sph_kernel_find(builtin);
+    sph_kernel_type *t = NULL;
+    char err[256];
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double R = k->support * (double)i / (double)(n - 1);
+        f[i] = k->f(i + 1 < n ? R : nextafter(R, 0.0));   /* the inner limit at the end */
+    }
+    CHECK_RC(sph_kernel_tabulated_new(name, k->support, n, f, k->norm, &t, NULL, err,
+                                      sizeof err), SPH_OK);
+    if (t)
+        CHECK_RC(sph_kernel_register(t, err, sizeof err), SPH_OK);
 }
 
 int main(void)
@@ -543,6 +563,8 @@ int main(void)
     CHECK(sph_kernel_find("test_user_quartic") == &user_quartic);
     CHECK(sph_kernel_at(sph_kernel_count() - 1) == &user_quartic);
     check_register_refusals();
+    register_tabulated("cubic_spline", "test_tabulated_cubic_spline", 65);
+    register_tabulated("wendland_c2", "test_tabulated_wendland_c2", 201);
 
     for (i = 0; i < sph_kernel_count(); i++)
         check_kernel(sph_kernel_at(i));

@@ -19,11 +19,20 @@
 extern "C" {
 #endif
 
-#define SPH_KERNEL_TABLE_VERSION 1
+#define SPH_KERNEL_TABLE_VERSION 2
 #define SPH_EOS_TABLE_VERSION 1
 #define SPH_EOS_MAX_PARAMS 8
 
-/* W(r, h) = norm[dim-1] / h^dim * f(r / h), zero for r >= support * h. */
+/*
+ * W(r, h) = norm[dim-1] / h^dim * f(r / h), zero for r >= support * h.
+ *
+ * Version 2 appends f_ctx, df_ctx, d2f_ctx: the same functions, given the
+ * table itself (so a table built at run time, such as a tabulated kernel,
+ * can reach its data through `user`).  libsph calls a _ctx slot where it is
+ * non-NULL and the plain slot otherwise; a version-2 table needs f or f_ctx
+ * and df or df_ctx.  Version-1 tables (compiled against the older, shorter
+ * struct) are still accepted; libsph never reads the _ctx slots of one.
+ */
 struct sph_kernel_type {
     int version;               /* SPH_KERNEL_TABLE_VERSION                 */
     const char *name;          /* registry key, [a-z0-9_]+                 */
@@ -34,6 +43,10 @@ struct sph_kernel_type {
     double (*df)(double R);    /* f'(R)                                    */
     double (*d2f)(double R);   /* f''(R); may be NULL (then by differences) */
     const void *user;          /* for the table author; unused by libsph   */
+    /* version 2: preferred over f, df, d2f where non-NULL */
+    double (*f_ctx)(const sph_kernel_type *self, double R);
+    double (*df_ctx)(const sph_kernel_type *self, double R);
+    double (*d2f_ctx)(const sph_kernel_type *self, double R);
 };
 
 /*
@@ -50,7 +63,9 @@ struct sph_kernel_type {
  *                long-smoothing-length density rhoH, e.g. -a rhoH^2 for vdw.
  *                The total pressure is pressure + cohesive.
  *   max_density: optional (NULL for none): a density the fluid must stay
- *                below (1/b for vdw); reaching it stops the run.
+ *                below (1/b for vdw); reaching it stops the run.  A value
+ *                <= 0 or +inf means no limit; NaN is a failure (sph_init
+ *                stops with SPH_ERR_CALLBACK).
  */
 struct sph_eos_type {
     int version;                         /* SPH_EOS_TABLE_VERSION          */
@@ -81,6 +96,52 @@ struct sph_eos_type {
 SPH_API int sph_kernel_register(const sph_kernel_type *kernel, char *err,
                                 size_t errlen);
 SPH_API int sph_eos_register(const sph_eos_type *eos, char *err, size_t errlen);
+
+/*
+ * A tabulated kernel: f(R) given by nsamples >= 4 values on the uniform grid
+ * R_i = i * support / (nsamples - 1), i = 0 .. nsamples - 1 (so f[0] is
+ * f(0) and f[nsamples - 1] is f(support)).  libsph interpolates them by the
+ * not-a-knot cubic spline (exact for a cubic on at least 4 samples, and for
+ * a C2 piecewise cubic whose breakpoints lie on the grid, such as the
+ * cubic_spline and hyperbolic kernels; error O(step^4) otherwise); f' and
+ * f'' are the spline's derivatives.
+ *
+ * Normalisation: the samples give the shape only.  libsph integrates the
+ * spline exactly (piecewise polynomial) for dim = 1, 2, 3 and sets
+ * norm[d-1] = 1 / (S_d int_0^support f(R) R^(d-1) dR), S_d = 2, 2 pi, 4 pi,
+ * so that W integrates to 1 in every dimension; norms_out (may be NULL)
+ * receives them.  A non-positive integral in any dimension is refused.
+ * norms_expected (may be NULL; an entry <= 0 is not checked) is the
+ * normalisation the caller believes the kernel has, e.g. 10/(7 pi) in 2D
+ * for the cubic spline: if a computed norm differs from it by more than
+ * SPH_KERNEL_TABULATED_NORM_RTOL (relative) the samples do not describe
+ * that kernel (wrong scale of R or f, or too few samples) and the call
+ * fails with SPH_ERR_TABLE and a message giving both values.
+ *
+ * Also refused (SPH_ERR_TABLE, message in err): an invalid name (as for
+ * sph_kernel_register), support not finite and > 0, nsamples < 4 or above
+ * SPH_KERNEL_TABULATED_MAX_SAMPLES, a non-finite sample; SPH_ERR_NULL for
+ * NULL name, f or out; SPH_ERR_NOMEM.  On failure *out is NULL.
+ *
+ * *out is a version-2 table (f_ctx, df_ctx, d2f_ctx; f, df, d2f NULL) owned
+ * by the caller: pass it to sph_use_kernel or sph_kernel_register, and free
+ * it with sph_kernel_tabulated_free once no simulation uses it.  A
+ * registered table must outlive the process and is never freed.  The
+ * samples are copied; the table is immutable and may be shared by threads.
+ */
+#define SPH_KERNEL_TABULATED_NORM_RTOL 1e-3
+#define SPH_KERNEL_TABULATED_MAX_SAMPLES 1048576
+
+SPH_API int sph_kernel_tabulated_new(const char *name, double support,
+                                     size_t nsamples, const double *f,
+                                     const double *norms_expected,
+                                     sph_kernel_type **out, double *norms_out,
+                                     char *err, size_t errlen);
+/* Free a table made by sph_kernel_tabulated_new and set *table to NULL.
+ * NULL or *table NULL: SPH_OK.  Refused, and nothing freed: a table not
+ * made by sph_kernel_tabulated_new (SPH_ERR_TABLE) and a registered one
+ * (SPH_ERR_STATE). */
+SPH_API int sph_kernel_tabulated_free(sph_kernel_type **table);
 
 #ifdef __cplusplus
 }

@@ -57,5 +57,6 @@ const sph_kernel_type sph_kernel_cubic_spline = {
     cubic_spline_f,
     cubic_spline_df,
     cubic_spline_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };

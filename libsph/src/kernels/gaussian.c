@@ -64,5 +64,6 @@ const sph_kernel_type sph_kernel_gaussian = {
     gaussian_f,
     gaussian_df,
     gaussian_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };

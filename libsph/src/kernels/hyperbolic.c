@@ -62,5 +62,6 @@ const sph_kernel_type sph_kernel_hyperbolic = {
     hyperbolic_f,
     hyperbolic_df,
     hyperbolic_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };

@@ -101,8 +101,11 @@ int kernel_table_check(const sph_kernel_type *k, char *err, size_t errlen)
             return SPH_ERR_TABLE;
         }
     }
-    if (!k->f || !k->df) {
-        set_message(err, errlen, "kernel '%s': f and df must not be NULL", k->name);
+    if (!kernel_has_f(k) || !kernel_has_df(k)) {
+        set_message(err, errlen,
+                    k->version >= 2 ? "kernel '%s': f (or f_ctx) and df (or df_ctx) must not be NULL"
+                                    : "kernel '%s': f and df must not be NULL",
+                    k->name);
         return SPH_ERR_TABLE;
     }
     set_message(err, errlen, "%s", "");
@@ -237,25 +240,25 @@ static double w_scale(const sph_kernel_type *k, int dim, double h)
 SPH_API double sph_kernel_w(const sph_kernel_type *k, int dim, double r, double h)
 {
     double s, R;
-    if (!k || !k->f)
+    if (!k || !kernel_has_f(k))
         return 0.0;
     s = w_scale(k, dim, h);
     if (isnan(s) || !(r >= 0.0))    /* r is a distance: negative or NaN is bad */
         return NAN;
     R = r / h;
-    return R < k->support ? s * k->f(R) : 0.0;
+    return R < k->support ? s * kernel_f(k, R) : 0.0;
 }
 
 SPH_API double sph_kernel_dw(const sph_kernel_type *k, int dim, double r, double h)
 {
     double s, R;
-    if (!k || !k->df)
+    if (!k || !kernel_has_df(k))
         return 0.0;
     s = w_scale(k, dim, h);
     if (isnan(s) || !(r >= 0.0))
         return NAN;
     R = r / h;
-    return R < k->support ? s / h * k->df(R) : 0.0;
+    return R < k->support ? s / h * kernel_df(k, R) : 0.0;
 }
 
 /*
@@ -269,16 +272,18 @@ static double d2f_by_differences(const sph_kernel_type *k, double R)
 {
     double d = cbrt(DBL_EPSILON) * k->support;
     if (R < d)
-        return (-3.0 * k->df(R) + 4.0 * k->df(R + d) - k->df(R + 2.0 * d)) / (2.0 * d);
+        return (-3.0 * kernel_df(k, R) + 4.0 * kernel_df(k, R + d) - kernel_df(k, R + 2.0 * d)) /
+               (2.0 * d);
     if (R > k->support - d)
-        return (3.0 * k->df(R) - 4.0 * k->df(R - d) + k->df(R - 2.0 * d)) / (2.0 * d);
-    return (k->df(R + d) - k->df(R - d)) / (2.0 * d);
+        return (3.0 * kernel_df(k, R) - 4.0 * kernel_df(k, R - d) + kernel_df(k, R - 2.0 * d)) /
+               (2.0 * d);
+    return (kernel_df(k, R + d) - kernel_df(k, R - d)) / (2.0 * d);
 }
 
 SPH_API double sph_kernel_d2w(const sph_kernel_type *k, int dim, double r, double h)
 {
     double s, R, f2;
-    if (!k || !k->df)
+    if (!k || !kernel_has_df(k))
         return 0.0;
     s = w_scale(k, dim, h);
     if (isnan(s) || !(r >= 0.0))
@@ -286,7 +291,7 @@ SPH_API double sph_kernel_d2w(const sph_kernel_type *k, int dim, double r, doubl
     R = r / h;
     if (!(R < k->support))
         return 0.0;
-    f2 = k->d2f ? k->d2f(R) : d2f_by_differences(k, R);
+    f2 = kernel_has_d2f(k) ? kernel_d2f(k, R) : d2f_by_differences(k, R);
     return s / (h * h) * f2;
 }
 

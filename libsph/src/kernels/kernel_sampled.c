@@ -12,6 +12,7 @@
 #include <stdlib.h>
 
 #include "sph/sph.h"
+#include "kernels/kernel_registry.h"
 #include "kernels/kernel_sampled.h"
 
 /* Hermite coefficients of one interval from end values f0, f1 and end
@@ -43,8 +44,8 @@ static int sample_node(const sph_kernel_type *k, size_t i, double step,
     }
     if (R == k->support)
         R = nextafter(R, 0.0);
-    *f = k->f(R);
-    *s = step * k->df(R);
+    *f = kernel_f(k, R);
+    *s = step * kernel_df(k, R);
     return isfinite(*f) && isfinite(*s);
 }
 
@@ -61,12 +62,18 @@ int kernel_sampled_init(kernel_sampled *ks, const sph_kernel_type *k, int dim,
         return SPH_ERR_NULL;
     /* a failed init leaves an empty table: W = 0 everywhere, free is safe */
     *ks = empty;
-    if (!k || !k->f || !k->df)
+    if (!k || !kernel_has_f(k) || !kernel_has_df(k))
         return SPH_ERR_NULL;
     if (dim < 1 || dim > 3 || !(h > 0.0) || !isfinite(h))
         return SPH_ERR_RANGE;
     if (!(k->support > 0.0) || !isfinite(k->support))
         return SPH_ERR_TABLE;
+    /* an h so small or large that r / h or norm / h^dim leaves the doubles
+     * (h = 1e-320: 0 * inf = NaN at r = 0; h = 1e300: W = 0) cannot be
+     * sampled (found by tests/fuzz/fuzz_params) */
+    if (!isfinite(SPH_KERNEL_SAMPLES_PER_UNIT / h) || !(k->norm[dim - 1] / pow(h, dim) > 0.0) ||
+        !isfinite(k->norm[dim - 1] / pow(h, dim) * (SPH_KERNEL_SAMPLES_PER_UNIT / h)))
+        return SPH_ERR_RANGE;
 
     nint = (size_t)ceil(k->support * SPH_KERNEL_SAMPLES_PER_UNIT);
     coef = malloc(4 * nint * sizeof *coef);

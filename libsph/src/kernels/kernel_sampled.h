@@ -42,12 +42,12 @@ static inline void kernel_sampled_eval(const kernel_sampled *ks, double r,
                                        double *w, double *dw)
 {
     double x = r * ks->inv_h_step;
-    size_t i = (size_t)x;
-    if (i >= ks->nint) {
+    if (!(x < (double)ks->nint)) { /* also NaN and x >= 2^64: no cast then */
         *w = 0.0;
         *dw = 0.0;
         return;
     }
+    size_t i = (size_t)x;
     double t = x - (double)i;
     const double *c = ks->coef + 4 * i;
     *w = ks->w_scale * (c[0] + t * (c[1] + t * (c[2] + t * c[3])));
@@ -58,9 +58,9 @@ static inline void kernel_sampled_eval(const kernel_sampled *ks, double r,
 static inline double kernel_sampled_w(const kernel_sampled *ks, double r)
 {
     double x = r * ks->inv_h_step;
-    size_t i = (size_t)x;
-    if (i >= ks->nint)
+    if (!(x < (double)ks->nint))
         return 0.0;
+    size_t i = (size_t)x;
     double t = x - (double)i;
     const double *c = ks->coef + 4 * i;
     return ks->w_scale * (c[0] + t * (c[1] + t * (c[2] + t * c[3])));

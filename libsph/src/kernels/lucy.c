@@ -49,5 +49,6 @@ const sph_kernel_type sph_kernel_lucy = {
     lucy_f,
     lucy_df,
     lucy_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };

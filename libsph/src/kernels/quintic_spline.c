@@ -94,5 +94,6 @@ const sph_kernel_type sph_kernel_quintic_spline = {
     quintic_spline_f,
     quintic_spline_df,
     quintic_spline_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };

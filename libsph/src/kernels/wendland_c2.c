@@ -61,5 +61,6 @@ const sph_kernel_type sph_kernel_wendland_c2 = {
     wendland_c2_f,
     wendland_c2_df,
     wendland_c2_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };

@@ -69,5 +69,6 @@ const sph_kernel_type sph_kernel_wendland_c4 = {
     wendland_c4_f,
     wendland_c4_df,
     wendland_c4_d2f,
-    NULL
+    NULL,
+    NULL, NULL, NULL, /* f_ctx, df_ctx, d2f_ctx (version 2): not needed */
 };
