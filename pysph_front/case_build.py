@@ -9,18 +9,23 @@ unknown kernel) is re-raised with the file and line of the key prepended.
 import numpy as np
 
 from . import lattice as _lattice
-from . import shapes, velocity
+from . import profiles, shapes, velocity
 from .case import Case, read_case
 from .errors import STATUS, CaseError, CaseKeyError, SphError
 from .simulation import Simulation
 from .tables import eos_info
 
 # which [particles] keys each shape / velocity field uses
-COMMON = {"lattice", "shape", "dx", "centre", "mass", "temperature", "velocity"}
-SHAPE_KEYS = {"block": {"n"}, "ball": {"radius"}, "two_drops": {"radius", "gap", "offset"}}
+COMMON = {"lattice", "shape", "dx", "centre", "mass", "temperature", "velocity",
+          "temperature_profile", "initial_density"}
+SHAPE_KEYS = {"block": {"n"}, "ball": {"radius"}, "two_drops": {"radius", "gap", "offset"},
+              "shock_tube": {"extent", "dx_right", "interface", "width"}}
 SHAPE_ALIASES = {"disc": "ball", "sphere": "ball", "segment": "ball"}
 VELOCITY_KEYS = {"rest": set(), "uniform": {"u"}, "oscillation": {"mode", "amplitude"},
-                 "approaching": {"speed"}}
+                 "approaching": {"speed"}, "linear": {"gradient"},
+                 "taylor_green": {"speed", "wavelength"}}
+TEMPERATURE_KEYS = {"uniform": set(), "step": {"temperature_right", "interface"},
+                    "gaussian": {"temperature_amplitude", "temperature_width"}}
 
 
 def _peek(case, overrides, table, key, aliases, default):
@@ -90,6 +95,13 @@ def build(case: Case, keys):
             sim.add_particles(pos, vel, mass=mass, temperature=temperature)
         except SphError as exc:
             raise _located(case.where("particles"), exc) from None
+        if case.has("particles", "initial_density"):
+            # a prescribed start (e.g. rho0 at a free surface, where the
+            # summation at init would give a kernel-deficient density)
+            try:
+                sim.set_field("density", case.get("particles", "initial_density"))
+            except SphError as exc:
+                raise _located(case.where("particles", "initial_density"), exc) from None
     except BaseException:
         sim.close()
         raise
@@ -118,13 +130,15 @@ def particles(case, dim):
     shape = _choice(case, "shape", "block", [*SHAPE_KEYS, *SHAPE_ALIASES])
     shape = SHAPE_ALIASES.get(shape, shape)
     vel_kind = _choice(case, "velocity", "rest", list(VELOCITY_KEYS))
-    used = COMMON | SHAPE_KEYS[shape] | VELOCITY_KEYS[vel_kind]
+    t_kind = _choice(case, "temperature_profile", "uniform", list(TEMPERATURE_KEYS))
+    used = COMMON | SHAPE_KEYS[shape] | VELOCITY_KEYS[vel_kind] | TEMPERATURE_KEYS[t_kind]
     for key in case.tables["particles"]:
         if key not in used:
             raise CaseKeyError(
                 STATUS["SPH_ERR_UNKNOWN_KEY"],
                 f"{case.where('particles', key)}: [particles] {key} is not used with "
-                f"shape = '{shape}' and velocity = '{vel_kind}' (used: {', '.join(sorted(used))})")
+                f"shape = '{shape}', velocity = '{vel_kind}' and temperature_profile = "
+                f"'{t_kind}' (used: {', '.join(sorted(used))})")
     kind = case.get("particles", "lattice", _lattice.DEFAULT.get(dim))
     dx = case.get("particles", "dx", 1.0)
     centre = case.get("particles", "centre")
@@ -137,6 +151,17 @@ def particles(case, dim):
             pos = shapes.block(n, dx, kind, centre)
         elif shape == "ball":
             pos = shapes.ball(dim, _need(case, "radius", "shape 'ball'"), dx, kind, centre)
+        elif shape == "shock_tube":
+            if centre is not None:
+                raise ValueError("shape 'shock_tube' is placed by extent and interface, "
+                                 "not centre")
+            if kind != _lattice.DEFAULT[dim]:
+                raise ValueError(f"shape 'shock_tube' is built of {_lattice.DEFAULT[dim]} "
+                                 f"layers, not lattice '{kind}'")
+            pos, _ = shapes.shock_tube(dim, _need(case, "extent", "shape 'shock_tube'"), dx,
+                                       case.get("particles", "dx_right"),
+                                       case.get("particles", "interface", 0.0),
+                                       case.get("particles", "width"))
         else:
             pos, labels = shapes.two_drops(dim, _need(case, "radius", "shape 'two_drops'"), dx,
                                            case.get("particles", "gap"),
@@ -147,6 +172,11 @@ def particles(case, dim):
             vel = None
         elif vel_kind == "uniform":
             vel = velocity.uniform(pos, _need(case, "u", "velocity 'uniform'"))
+        elif vel_kind == "linear":
+            vel = velocity.linear(pos, _need(case, "gradient", "velocity 'linear'"), centre)
+        elif vel_kind == "taylor_green":
+            vel = velocity.taylor_green(pos, _need(case, "speed", "velocity 'taylor_green'"),
+                                        _need(case, "wavelength", "velocity 'taylor_green'"))
         elif vel_kind == "oscillation":
             vel = velocity.oscillation(pos, case.get("particles", "mode", 2),
                                        _need(case, "amplitude", "velocity 'oscillation'"))
@@ -158,6 +188,18 @@ def particles(case, dim):
         raise CaseError(STATUS["SPH_ERR_OPTION"],
                         f"{case.where('particles')}: [particles]: {exc}") from None
     temperature = _need(case, "temperature", "the initial temperature")
+    if t_kind == "step":
+        temperature = profiles.step(
+            pos, temperature, _need(case, "temperature_right", "temperature_profile 'step'"),
+            case.get("particles", "interface", 0.0))
+    elif t_kind == "gaussian":
+        amplitude = _need(case, "temperature_amplitude", "temperature_profile 'gaussian'")
+        width = _need(case, "temperature_width", "temperature_profile 'gaussian'")
+        if not width > 0:
+            raise CaseError(STATUS["SPH_ERR_RANGE"],
+                            f"{case.where('particles', 'temperature_width')}: [particles] "
+                            f"temperature_width must be > 0, got {width}")
+        temperature = profiles.gaussian(pos, temperature, amplitude, width, centre)
     return pos, vel, case.get("particles", "mass", 1.0), temperature
 
 

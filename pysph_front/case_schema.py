@@ -32,6 +32,14 @@ FRONT_KEYS = {
         "temperature": "number", "velocity": "str", "u": "numbers",
         "mode": "int", "amplitude": "number", "gap": "number",
         "offset": "number", "speed": "number",
+        # the classic analytic cases (issue 5): a linear or Taylor-Green
+        # velocity field, a two-spacing shock tube, temperature profiles and
+        # a prescribed initial density (instead of summation at init)
+        "gradient": "numbers", "wavelength": "number",
+        "extent": "numbers", "dx_right": "number", "interface": "number", "width": "number",
+        "temperature_profile": "str", "temperature_right": "number",
+        "temperature_amplitude": "number", "temperature_width": "number",
+        "initial_density": "number",
     },
     "kernel": {"name": "str"},
     "eos": {"name": "str"},

@@ -5,9 +5,11 @@
     sph list                 cases, kernels, equations of state, fields
     sph info SNAPSHOT        what a snapshot holds
     sph plot RUN_DIR         redraw a run's PNGs
+    sph report [--quick] [--out DIR] [--work DIR] [--only NAME ...]
+                             run every validation, write DIR/README.md
 
 Exit status: 0 done, 1 error (the message names the cause), 2 bad usage,
-130 interrupted by Ctrl-C (after writing a final snapshot).
+130 interrupted by Ctrl-C or SIGTERM (after writing a final snapshot).
 """
 import argparse
 import json
@@ -50,6 +52,19 @@ def build_parser():
     i.add_argument("snapshot", metavar="SNAPSHOT")
     pl = sub.add_parser("plot", help="redraw the PNGs of a run folder")
     pl.add_argument("run_dir", metavar="RUN_DIR")
+    rp = sub.add_parser("report", help="run the validations and write the report",
+                        description="Run every validation (pysph_front.validation) and write "
+                                    "OUT/README.md: one table of the measured values against "
+                                    "the laws and the paper's claims, the figures (PNG), the "
+                                    "run times.  Run outputs go to --work.")
+    rp.add_argument("--quick", action="store_true",
+                    help="small drops and short runs: a few minutes in all")
+    rp.add_argument("--out", default="report", metavar="DIR",
+                    help="report folder (default report)")
+    rp.add_argument("--work", metavar="DIR",
+                    help="folder for the validations' runs (default runs/report)")
+    rp.add_argument("--only", action="append", metavar="NAME",
+                    help="run only this validation (repeatable; see pysph_front/validation)")
     return p
 
 
@@ -67,6 +82,9 @@ def main(argv=None):
     try:
         return COMMANDS[args.command](args)
     except SphError as exc:
+        print(f"sph: error: {exc}", file=sys.stderr)
+        return 1
+    except OSError as exc:   # writing history.csv, summary.json, plots: disk full, ...
         print(f"sph: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
@@ -210,4 +228,14 @@ def cmd_plot(args):
     return 0
 
 
-COMMANDS = {"run": cmd_run, "list": cmd_list, "info": cmd_info, "plot": cmd_plot}
+def cmd_report(args):
+    from .report import UnknownValidation, main as report_main
+    try:
+        return report_main("quick" if args.quick else "full", args.out, args.work, args.only)
+    except UnknownValidation as exc:
+        print(f"sph: error: {exc}", file=sys.stderr)
+        return 2
+
+
+COMMANDS = {"run": cmd_run, "list": cmd_list, "info": cmd_info, "plot": cmd_plot,
+            "report": cmd_report}

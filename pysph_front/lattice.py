@@ -52,7 +52,11 @@ def _grid(*ranges):
 
 
 def _counts(n, dim):
-    n = np.broadcast_to(np.asarray(n, dtype=np.int64), (dim,))
+    try:
+        n = np.broadcast_to(np.asarray(n, dtype=np.int64), (dim,))
+    except (OverflowError, TypeError) as exc:   # e.g. a count beyond int64
+        raise ValueError(f"lattice counts must be integers >= 0 below 2^63, got {n!r}: "
+                         f"{exc}") from None
     if np.any(n < 0):
         raise ValueError(f"lattice counts must be >= 0, got {tuple(n)}")
     return [int(c) for c in n]
@@ -91,11 +95,24 @@ def fcc(nx, ny, nz, dx=1.0):
     return pts * a
 
 
+#: more points than this are refused (ValueError) rather than attempted
+MAX_POINTS = 10**9
+
+
+def _check_spacing(dx):
+    if not (isinstance(dx, (int, float, np.floating, np.integer)) and 0 < dx < np.inf):
+        raise ValueError(f"lattice spacing dx must be finite and > 0, got {dx!r}")
+
+
 def generate(kind, counts, dx=1.0):
     """Lattice ``kind`` with ``counts`` repetitions per axis (points for
     line/square/hex/cubic, cells for fcc)."""
     d = check_kind(kind)
     c = _counts(counts, d)
+    _check_spacing(dx)
+    npts = float(np.prod([float(k) for k in c])) * (4 if kind == "fcc" else 1)
+    if npts > MAX_POINTS:
+        raise ValueError(f"lattice of {npts:.3g} points: more than {MAX_POINTS:.0e}")
     return {"line": line, "square": square, "hex": hex,
             "cubic": cubic, "fcc": fcc}[kind](*c, dx=dx)
 
@@ -104,6 +121,9 @@ def covering(kind, half_width, dx=1.0):
     """Points of lattice ``kind`` covering the cube [-half_width, half_width]^d,
     with one point at the origin (so shapes cut from it are symmetric)."""
     d = check_kind(kind)
+    _check_spacing(dx)
+    if not 0 <= half_width < np.inf:
+        raise ValueError(f"half width must be finite and >= 0, got {half_width!r}")
     # cell size per axis (in units of dx) of each generator step
     step = {"line": [1.0], "square": [1.0, 1.0], "hex": [1.0, _SQ3 / 2],
             "cubic": [1.0] * 3, "fcc": [np.sqrt(2.0)] * 3}[kind]

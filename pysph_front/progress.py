@@ -42,28 +42,35 @@ class Progress:
 
 
 class StopOnInterrupt:
-    """While active, the first Ctrl-C only asks the run to stop (it then
-    writes a final snapshot and returns); a second one interrupts at once.
-    Only in the main thread (elsewhere signals cannot be handled)."""
+    """While active, the first Ctrl-C (SIGINT) or SIGTERM only asks the run
+    to stop (it then writes a final snapshot and returns); a second one
+    interrupts at once.  ``signum`` is the signal that asked.  Only in the
+    main thread (elsewhere signals cannot be handled)."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
     def __init__(self, stream=None):
         self.requested = False
+        self.signum = None
         self.stream = stream or sys.stderr
-        self._old = None
+        self._old = {}
 
     def _handler(self, signum, frame):
         if self.requested:
             raise KeyboardInterrupt
         self.requested = True
-        print("\nsph: interrupted - writing a final snapshot (Ctrl-C again to abort)",
+        self.signum = signum
+        what = "interrupted" if signum == signal.SIGINT else signal.Signals(signum).name
+        print(f"\nsph: {what} - writing a final snapshot (Ctrl-C again to abort)",
               file=self.stream, flush=True)
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, self._handler)
+            for sig in self.SIGNALS:
+                self._old[sig] = signal.signal(sig, self._handler)
         return self
 
     def __exit__(self, *exc):
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
-            self._old = None
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+        self._old = {}

@@ -5,7 +5,7 @@ The loop advances in chunks (sph_run_until with a step limit) sized to take
 about a fifth of a second, so the progress bar moves, the history has a few
 hundred rows and Ctrl-C is answered quickly: the first Ctrl-C stops after
 the current chunk, writes a final snapshot and the summary, and returns
-with status "interrupted".
+with status "interrupted"; SIGTERM does the same.
 """
 import math
 import pathlib

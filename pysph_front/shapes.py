@@ -70,3 +70,45 @@ def two_drops(dim, radius, dx=1.0, gap=None, offset=0.0, lattice=None):
     pos = np.concatenate([one - shift, one + shift])
     labels = np.repeat([0, 1], len(one))
     return pos, labels
+
+
+def shock_tube(dim, extent, dx, dx_right=None, interface=0.0, width=None):
+    """A shock tube along x: simple-lattice layers at spacing ``dx`` on
+    ``[extent[0], interface)`` and ``dx_right`` (default dx) on
+    ``[interface, extent[1])``, the first layer of each side half a spacing
+    from the interface.  In 2D / 3D the cross-section is the square (side
+    ``width``, from 0) of the transverse axes, filled at each side's spacing
+    with points at (j + 1/2) spacing: with periodic = "y" / "yz" and box
+    bounds [0, width] it repeats seamlessly, so ``width`` must be a whole
+    number of both spacings.  Equal-mass particles give the two sides the
+    density ratio (dx_right / dx)^dim.  Returns (positions, is_right)."""
+    if dim not in (1, 2, 3):
+        raise ValueError(f"shock_tube needs dim 1 to 3, got {dim}")
+    extent = np.asarray(extent, dtype=np.float64)
+    if extent.shape != (2,) or not extent[0] < interface < extent[1]:
+        raise ValueError(f"extent must be [x_min, x_max] around the interface {interface}, "
+                         f"got {extent.tolist()}")
+    dx_right = dx if dx_right is None else dx_right
+    if not (dx > 0 and dx_right > 0):
+        raise ValueError(f"spacings must be > 0, got dx = {dx}, dx_right = {dx_right}")
+    if dim > 1:
+        if width is None or not width > 0:
+            raise ValueError("shock_tube in 2D / 3D needs the cross-section width > 0")
+    sides = []
+    for d, lo, hi, sign in ((dx, extent[0], interface, -1.0),
+                            (dx_right, interface, extent[1], 1.0)):
+        nx = int(round((hi - lo) / d))
+        if not np.isclose(nx * d, hi - lo, rtol=1e-9, atol=0.0):
+            raise ValueError(f"the side [{lo:g}, {hi:g}] is not a whole number of spacings {d:g}")
+        x = interface + sign * (np.arange(nx) + 0.5) * d
+        if dim == 1:
+            sides.append(x[:, None])
+            continue
+        nt = int(round(width / d))
+        if nt < 1 or not np.isclose(nt * d, width, rtol=1e-9, atol=0.0):
+            raise ValueError(f"width {width:g} is not a whole number of the spacing {d:g}")
+        t = (np.arange(nt) + 0.5) * d
+        mesh = np.meshgrid(x, *[t] * (dim - 1), indexing="ij")
+        sides.append(np.stack([m.ravel() for m in mesh], axis=1))
+    pos = np.concatenate(sides)
+    return pos, np.repeat([False, True], [len(sides[0]), len(sides[1])])

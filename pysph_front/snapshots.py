@@ -6,7 +6,7 @@ import pathlib
 import re
 
 from ._native import ffi, lib, text
-from .errors import make_error
+from .errors import STATUS, SnapshotIOError, make_error
 
 PATTERN = re.compile(r"snapshot_(\d+)\.h5$")
 #: files a run writes into its folder (a fresh run removes old ones)
@@ -47,7 +47,12 @@ class SnapshotSeries:
 
     def __init__(self, folder, name, continue_from_step=None):
         self.folder = pathlib.Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:   # a file in the way, no permission, read-only
+            raise SnapshotIOError(STATUS["SPH_ERR_IO"],
+                                  f"cannot make the output folder {self.folder}: "
+                                  f"{exc.strerror or exc}") from None
         self.xdmf = self.folder / f"{name}.xdmf"
         self.paths = []
         for step, p in list_snapshots(self.folder):

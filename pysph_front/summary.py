@@ -65,6 +65,10 @@ def summarise(sim, history, wall_s, steps_run, status, name, outputs=None):
     }
     if sim.n:
         s.update(drop_report(sim))
+        from .analytic import report as analytic_report
+        analytic = analytic_report(name, sim, history)
+        if analytic is not None:
+            s["analytic"] = analytic
     s["outputs"] = outputs or {}
     s["params"] = sim.params()
     return _jsonable(s)
@@ -86,7 +90,9 @@ def format_summary(s):
              f"{s['n']} particles, {s['dim']}D, kernel {s['kernel']}, EOS {s['eos']}",
              f"  run:          {s['steps_run']} steps in {_g(s['wall_time_s'], '.3g')} s "
              f"({_g(s['particle_steps_per_s'], '.3g')} particle-steps/s)"]
-    d = s.get("drop")
+    # the classic analytic cases print their comparison instead of the drop
+    # metrics (which mean nothing for a shock tube or a periodic box)
+    d = None if s.get("analytic") else s.get("drop")
     if d:
         lines.append(f"  drop:         radius {_g(d['radius_area'])} (area) / "
                      f"{_g(d['radius_gyration'])} (gyration); {d['drop_count']} drop(s), "
@@ -103,6 +109,8 @@ def format_summary(s):
         lines.append(f"  clustering:   {100 * d['clustered_fraction']:.1f}% of particles closer "
                      f"than half the median spacing {_g(d['median_nn'])}; "
                      f"min pair / median {_g(d['min_pair_over_median'], '.3f')}")
+    for i, line in enumerate((s.get("analytic") or {}).get("lines", [])):
+        lines.append(("  analytic:     " if i == 0 else "                ") + line)
     e = s["energy"]
     note = "" if e["thermostat"] == "none" else f" (thermostat {e['thermostat']}: not conserved)"
     lines.append(f"  energy:       {_g(e['initial'])} -> {_g(e['final'])}, "

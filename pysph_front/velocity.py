@@ -76,3 +76,35 @@ def approaching(labels, speed, dim, axis=0):
     vel[labels == 0, axis] = speed / 2
     vel[labels == 1, axis] = -speed / 2
     return vel
+
+
+def linear(pos, gradient, origin=None):
+    """The linear field u = G (x - origin): ``gradient`` is G, dim x dim
+    (nested or flat row-major); e.g. the elliptical drop's u = (-100 x,
+    100 y) is G = [[-100, 0], [0, 100]].  origin defaults to 0."""
+    pos = np.asarray(pos, dtype=np.float64)
+    dim = pos.shape[1]
+    G = np.asarray(gradient, dtype=np.float64)
+    if G.size != dim * dim:
+        raise ValueError(f"gradient must have {dim} x {dim} = {dim * dim} entries, got {G.size}")
+    G = G.reshape(dim, dim)
+    o = np.zeros(dim) if origin is None else np.asarray(origin, dtype=np.float64)
+    return (pos - o) @ G.T
+
+
+def taylor_green(pos, speed, wavelength, origin=None):
+    """The 2D Taylor-Green vortex array u = U sin(k x) cos(k y),
+    v = -U cos(k x) sin(k y), k = 2 pi / wavelength, x and y measured from
+    origin (default 0): divergence-free, a steady Euler flow whose kinetic
+    energy decays as exp(-2 nu |k|^2 t) = exp(-16 pi^2 nu t / L^2) with
+    viscosity (|k|^2 = 2 k^2).  The periodic box is [0, L]^2 from origin."""
+    pos = np.asarray(pos, dtype=np.float64)
+    if pos.shape[1] != 2:
+        raise ValueError("the Taylor-Green vortex is 2D")
+    if not wavelength > 0:
+        raise ValueError(f"wavelength must be > 0, got {wavelength}")
+    o = np.zeros(2) if origin is None else np.asarray(origin, dtype=np.float64)
+    k = 2.0 * np.pi / wavelength
+    x, y = (pos - o).T
+    return np.stack([speed * np.sin(k * x) * np.cos(k * y),
+                     -speed * np.cos(k * x) * np.sin(k * y)], axis=1)

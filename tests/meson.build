@@ -20,6 +20,27 @@ foreach name, src : c_tests
        workdir: meson.current_build_dir())
 endforeach
 
+# Faults (issue 7): unwritable output, SIGKILL while writing, blow-ups; and,
+# as root, a full and a read-only tmpfs in a private mount namespace
+# (faults_tmpfs; skipped, exit 77, without the privilege).
+faults_exe = executable('test_faults', 'c/test_faults.c', 'c/check.c',
+  dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep, threads_dep])
+test('faults', faults_exe, suite: 'c', timeout: 300, workdir: meson.current_build_dir())
+test('faults_tmpfs', faults_exe, args: ['tmpfs'], suite: 'c', timeout: 300,
+     is_parallel: false)
+# Limits (issue 7): 0, 1, 1e5 particles, dim, h and H, support beyond the
+# domain; 1e7 particles (about 5 GB) in the slow suite.
+limits_exe = executable('test_limits', 'c/test_limits.c', 'c/check.c',
+  dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep])
+test('limits', limits_exe, suite: 'c', timeout: 300)
+# Threads (issue 7): four different life cycles at once, snapshot I/O
+# included, bit-identical to the same run one after the other.
+test('threads_mixed', executable('test_threads_mixed', 'c/test_threads_mixed.c', 'c/check.c',
+  dependencies: [libsph_private_dep, gsl_dep, hdf5_dep, m_dep, threads_dep]),
+  suite: 'c', timeout: 300)
+test('limits_1e7', limits_exe, args: ['many', '1e7', '1'], suite: 'slow', timeout: 1200,
+     is_parallel: false)
+
 # Long physics runs: meson test --suite slow
 slow_c_tests = {
   'drop2d_formation': 'c/test_drop2d_formation.c',
@@ -33,6 +54,9 @@ endforeach
 if get_option('python')
   subdir('python')
 endif
+
+# Fuzz corpus and crash replays (issue 7; tools/fuzz.sh fuzzes)
+subdir('fuzz')
 
 test('c_example_installed', find_program('c/test_c_example.sh'),
      args: [meson.project_build_root(), meson.project_source_root()],

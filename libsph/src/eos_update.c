@@ -7,6 +7,7 @@
  * temperature_density = long reads it with rhoH, which makes cohesion an
  * exact pair potential that cannot heat.
  */
+#include <math.h>
 #include <string.h>
 #include "sim.h"
 
@@ -31,6 +32,12 @@ int eos_update(sph_sim *sim)
     size_t n = sim->n_owned;
     if (eos->temperature(eos, sim->eos_params, n, temperature_density_array(sim), pa->e, pa->T))
         return callback_failed(sim, "temperature");
+    /* a temperature driven to <= 0 (or NaN) is a blow-up, reported as one
+     * (SPH_ERR_UNSTABLE naming step, particle and quantity) before the
+     * pressure function fails on it as a bad input */
+    for (size_t i = 0; i < n; i++)
+        if (!(pa->T[i] > 0.0 && pa->T[i] < HUGE_VAL))
+            return state_check(sim, 1);
     if (eos->pressure(eos, sim->eos_params, n, pa->rho, pa->T, pa->p, pa->cs))
         return callback_failed(sim, "pressure");
     if (eos->cohesive) {

@@ -197,14 +197,51 @@ int thermostat_apply(sph_sim *sim)
     return rc ? rc : eos_update(sim);
 }
 
+/* The adaptive step fell below dt_min (or is not finite): name the particle
+ * whose own limit is the smallest and the quantity that sets it.  Only on
+ * this failure path, so timestep_compute stays one plain loop. */
+static int timestep_collapse(sph_sim *sim, double dt)
+{
+    const particle_arrays *pa = &sim->pa;
+    const sim_params *p = &sim->par;
+    const double h = p->h;
+    double best = HUGE_VAL, value = NAN;
+    const char *what = NULL;
+    size_t who = 0;
+    for (size_t i = 0; i < sim->n_owned; i++) {
+        double u2 = 0.0, a2 = 0.0;
+        for (int d = 0; d < sim->dim; d++) {
+            u2 += pa->v[d][i] * pa->v[d][i];
+            a2 += pa->a[d][i] * pa->a[d][i];
+        }
+        double c = pa->cs[i] + sqrt(u2), t;
+        if (c > 0 && (t = p->cfl * h / c) < best)
+            best = t, what = "signal speed c + |u|", value = c, who = i;
+        if (p->eta > 0 && (t = p->c_visc * pa->rho[i] * h * h / p->eta) < best)
+            best = t, what = "density (viscous step limit)", value = pa->rho[i], who = i;
+        if (p->kappa > 0 && sim->opt.heat_flux != HEAT_NONE &&
+            (t = p->c_cond * pa->rho[i] * sim->cv * h * h / p->kappa) < best)
+            best = t, what = "density (conduction step limit)", value = pa->rho[i], who = i;
+        if (a2 > 0 && (t = p->c_force * sqrt(h / sqrt(a2))) < best)
+            best = t, what = "acceleration |a|", value = sqrt(a2), who = i;
+    }
+    if (!what)
+        return sim_fail(sim, SPH_ERR_UNSTABLE,
+                        "step %ld (time %g): the adaptive time step %g fell below dt_min = %g "
+                        "(no particle limits it: set dt); the state is unchanged",
+                        sim->step + 1, sim->time, dt, sim->par.dt_min);
+    return sim_fail(sim, SPH_ERR_UNSTABLE,
+                    "step %ld (time %g): the adaptive time step %g fell below dt_min = %g: "
+                    "particle %lld: %s = %g sets it; the state is unchanged",
+                    sim->step + 1, sim->time, dt, sim->par.dt_min, (long long)pa->id[who],
+                    what, value);
+}
+
 int integrate_step(sph_sim *sim)
 {
     double dt = sim->par.dt > 0 ? sim->par.dt : timestep_compute(sim);
     if (sim->par.dt <= 0 && !(dt >= sim->par.dt_min && isfinite(dt)))
-        return sim_fail(sim, SPH_ERR_UNSTABLE,
-                        "step %ld (time %g): the adaptive time step %g fell below dt_min = %g; "
-                        "the state is unchanged",
-                        sim->step + 1, sim->time, dt, sim->par.dt_min);
+        return timestep_collapse(sim, dt);
     if (sim->step % (long)sim->par.resort_every == 0) {
         int rc = rates_resort(sim);
         if (rc)

@@ -9,7 +9,16 @@ oscillation, collision, ...) and defines
 
 where ``mode`` is "quick" (the whole report in a few minutes: small drops,
 short runs) or "full" (the resolutions the report quotes), and ``out_dir``
-a folder for the run outputs and figures.  ``discover()`` finds them all, so
+a folder for the run outputs and figures.
+
+Time budget.  ``sph report --quick`` runs every module in turn and is part
+of the ``slow`` test suite, so the quick mode of each module must stay near
+**one minute of wall time on 2 cores** (the whole quick report a few
+minutes: tests/python/test_slow_report.py checks it); a module that needs
+more in quick mode should shrink its drops or shorten its runs there and
+say so in its text.  The full mode has no fixed budget: each module states
+its resolutions and the report records the run time of every module (the
+"Run times" table of report/README.md).  ``discover()`` finds them all, so
 adding a validation is adding a module.  ``pysph_front.report`` runs them and
 writes report/README.md.
 """

@@ -19,6 +19,8 @@ python_tests = {
   'case': 'test_case.py',
   'cli': 'test_cli.py',
   'packaging': 'test_packaging.py',
+  'faults': 'test_faults.py',              # issue 7
+  'fuzz_case': 'test_fuzz_case.py',        # issue 7: tests/fuzz/corpus/case replayed
 }
 slow_python_tests = {
   'drop2d_default': 'test_slow_drop2d.py',

@@ -46,11 +46,14 @@ def test_readme_commands_and_ci():
     assert "(docs/drop2d.png)" in readme and (ROOT / "docs/drop2d.png").stat().st_size > 10000
     ci = (ROOT / ".ci/run").read_text()
     commands = [ln.strip() for ln in ci.splitlines() if ln.strip() and not ln.startswith("#")]
-    assert commands[-1] in (RUN_TESTS, "exec " + RUN_TESTS)
+    assert RUN_TESTS in commands or "exec " + RUN_TESTS in commands
+    # after it, only the sanitizer run (issue 7)
+    assert commands[-1] in (RUN_TESTS, "exec " + RUN_TESTS, "bash tools/run_sanitizers.sh")
 
 
 def test_scripts_parse_and_do_what_they_say():
-    for script in ("tools/quickstart.sh", "tools/run_tests.sh", "tools/setup_env.sh", ".ci/run"):
+    for script in ("tools/quickstart.sh", "tools/run_tests.sh", "tools/setup_env.sh", ".ci/run",
+                   "tools/run_sanitizers.sh", "tools/run_valgrind.sh", "tools/fuzz.sh"):
         subprocess.run(["bash", "-n", str(ROOT / script)], check=True)
     qs = (ROOT / "tools/quickstart.sh").read_text()
     assert "pip install --quiet ." in qs and ".venv/bin/sph run" in qs

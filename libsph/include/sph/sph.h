@@ -18,14 +18,32 @@
  *     with the Python front end and the TOML case files.
  *
  * Thread safety
- *   - One sph_sim must only be used by one thread at a time; different
- *     simulations may be used concurrently from different threads.
+ *   - One sph_sim must only be used by one thread at a time - the queries
+ *     that take a const sph_sim * included (sph_get_param, sph_get_field,
+ *     sph_diagnostics, sph_write_snapshot, ... record their error message in
+ *     it) - and the text of sph_last_error(sim) is valid until the next call
+ *     on sim.  Different simulations may be used concurrently from
+ *     different threads, whole life cycles included (tests/c/
+ *     test_threads_mixed.c: four at once give bit for bit the results of
+ *     the same four one after the other).
  *   - sph_kernel_find/count/at, sph_eos_find/count/at, sph_kernel_register,
- *     sph_eos_register, sph_strerror, sph_version_* and sph_vdw_binodal are
- *     thread-safe.
+ *     sph_eos_register, sph_strerror, sph_version_*, sph_vdw_binodal,
+ *     sph_option_key, sph_field_count/at/find, sph_kernel_w/dw/d2w/support,
+ *     sph_kernel_type_name and sph_eos_type_name are thread-safe (the
+ *     registries are guarded by a mutex; everything else reads immutable
+ *     tables).
  *   - sph_write_snapshot, sph_read_snapshot and sph_write_xdmf serialise
  *     their use of HDF5 internally (HDF5's error-printing switch is process
  *     wide); they are safe to call from several threads.
+ *   - A user table's functions run in the thread that called into libsph
+ *     (sph_init, sph_step, sph_read_snapshot, ...), never in OpenMP worker
+ *     threads; two simulations sharing one table in two threads call its
+ *     functions concurrently, so they must not share unguarded mutable
+ *     state.
+ *   - Inside one call the pair passes use up to the 'threads' parameter's
+ *     OpenMP threads (N simulations in N threads use up to N x threads).
+ *     GNU OpenMP's thread pool does not survive fork(): in a child forked
+ *     after a parallel step, set threads = 1.
  */
 #ifndef SPH_H
 #define SPH_H

@@ -97,6 +97,10 @@ void h5u_error_text(char *buf, size_t len)
     } else {
         snprintf(buf, len, "%s: %s", w.outer, w.inner);
     }
+    /* one line: HDF5's write-failure text embeds ctime()'s newline */
+    for (char *c = buf; *c; c++)
+        if (*c == '\n' || *c == '\r')
+            *c = ' ';
     H5Eclear2(H5E_DEFAULT);
 }
 

@@ -1,0 +1,230 @@
+"""The validation report: run every validation, write report/README.md.
+
+    sph report [--quick] [--out report] [--work runs/report] [--only NAME ...]
+    python -m pysph_front report --quick
+
+Each module of pysph_front.validation (found by ``discover()``) runs its
+cases in ``WORK/<module>/`` and returns a Result (rows of the table,
+figures, text).  The report folder gets
+
+    README.md      one table of every row (case, quantity, law or paper
+                   claim, our value, error, within tolerance), the run
+                   times and the command that regenerates it, then one
+                   section per validation (its text and figures)
+    *.png          the figures, copied from the run folders as
+                   <module>_<name>.png
+    results.json   the same rows and times, for scripts and tests
+
+A validation that raises does not stop the report: its section says what
+failed and its row reads "failed", so a broken case is visible, not hidden.
+Run outputs (snapshots) stay in WORK, which is not part of the report.
+"""
+import dataclasses
+import json
+import os
+import pathlib
+import platform
+import shutil
+import sys
+import time
+import traceback
+
+from .validation import Result, Row, discover
+
+#: the columns of the report table
+COLUMNS = ("case", "quantity", "law or paper claim", "ours", "error", "ok")
+
+
+class UnknownValidation(ValueError):
+    """--only named a validation that discover() does not find."""
+
+
+def module_name(mod):
+    """The short name of a validation module ("formation")."""
+    return mod.__name__.rsplit(".", 1)[-1]
+
+
+def _cell(text):
+    """A markdown table cell: no newlines, escaped pipes."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def format_table(rows):
+    """The markdown table of report rows (Row objects or dicts)."""
+    lines = ["| " + " | ".join(COLUMNS) + " |",
+             "|" + "|".join("---" for _ in COLUMNS) + "|"]
+    for r in rows:
+        r = r if isinstance(r, dict) else dataclasses.asdict(r)
+        cells = [r["case"], r["quantity"], r["law"], r["ours"], r["error"],
+                 "yes" if r.get("ok", True) else "**no**"]
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    return "\n".join(lines)
+
+
+def _fmt_seconds(s):
+    if s < 90:
+        return f"{s:.0f} s"
+    return f"{s / 60:.1f} min"
+
+
+def run_validation(mod, mode, work, log=print):
+    """Run one validation: (Result, seconds).  A failure becomes a Result
+    with a failed row and the traceback in its text."""
+    name = module_name(mod)
+    out_dir = pathlib.Path(work) / name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    log(f"sph report: {name} ({mode}) ...")
+    t0 = time.perf_counter()
+    try:
+        res = mod.validate(mode, out_dir)
+        if not isinstance(res, Result):
+            raise TypeError(f"{mod.__name__}.validate returned {type(res).__name__}, "
+                            "not a validation.Result")
+        res.rows = [_normalised(r) for r in res.rows]
+        if not res.rows:
+            res.rows = [Row(name, "validation rows", "at least one row", "none",
+                            "validate() returned no rows", ok=False)]
+    except Exception as exc:  # one broken validation must not hide the others
+        tb = traceback.format_exc()
+        res = Result(rows=[Row(name, "validation run", "runs to the end", "failed",
+                               f"{type(exc).__name__}: {exc}", ok=False)],
+                     text=f"**The validation failed**:\n\n```\n{tb}```\n")
+    seconds = time.perf_counter() - t0
+    if not res.seconds:
+        res.seconds = seconds
+    log(f"sph report: {name} done in {_fmt_seconds(seconds)}, {len(res.rows)} row(s)")
+    return res, seconds
+
+
+def _normalised(row):
+    """A Row of plain str cells and a plain bool (validations may hand numpy
+    scalars or numbers; results.json and the table want text)."""
+    if isinstance(row, dict):
+        row = Row(**row)
+    return Row(*(str(getattr(row, f)) for f in ("case", "quantity", "law", "ours", "error")),
+               ok=bool(row.ok))
+
+
+def copy_figures(name, res, out):
+    """Copy the result's PNGs into the report folder: the new names."""
+    names = []
+    for fig in res.figures:
+        src = pathlib.Path(fig)
+        if not src.is_file():
+            continue
+        dst = out / (src.name if src.name.startswith(f"{name}_") else f"{name}_{src.name}")
+        if src.resolve() != dst.resolve():
+            shutil.copyfile(src, dst)
+        names.append(dst.name)
+    return names
+
+
+def command_line(mode, out, only=None):
+    """The command that regenerates the report."""
+    cmd = "sph report" + (" --quick" if mode == "quick" else "")
+    if str(out) != "report":
+        cmd += f" --out {out}"
+    for name in only or []:
+        cmd += f" --only {name}"
+    return cmd
+
+
+def _machine():
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:
+        cores = os.cpu_count()
+    threads = os.environ.get("OMP_NUM_THREADS")
+    return (f"{platform.machine()}, {cores} core(s) available"
+            + (f", OMP_NUM_THREADS={threads}" if threads else "")
+            + f", Python {platform.python_version()}")
+
+
+def render(sections, mode, command, total_seconds, version=""):
+    """README.md text.  sections: [(module name, title, Result, seconds,
+    figure names)]."""
+    rows = [r for _, _, res, _, _ in sections for r in res.rows]
+    n_bad = sum(1 for r in rows if not r.ok)
+    out = ["# libsph validation report", "",
+           f"Every case of the seed paper (Yang, Liu & Peng 2014) and every law it must "
+           f"obey, with our measured value next to it.  Mode **{mode}**"
+           + (" (small drops, short runs: a smoke test of the numbers; the full report "
+              "quotes the resolutions the case files document)" if mode == "quick" else "")
+           + f"; {len(rows)} rows, {len(rows) - n_bad} within the tolerance their "
+           f"validation justifies, {n_bad} outside it (see the sections below).", "",
+           "Regenerate (from the repository root, with pysph_front importable):", "",
+           f"    {command}", "",
+           f"Total run time {_fmt_seconds(total_seconds)} on {_machine()}"
+           + (f"; libsph {version}" if version else "") + ".", "",
+           "## Results", "", format_table(rows), "",
+           "## Run times", "", "| validation | wall time |", "|---|---|"]
+    for name, title, _, secs, _ in sections:
+        out.append(f"| [{_cell(name)}](#{_anchor(title)}) | {_fmt_seconds(secs)} |")
+    out.append(f"| **total** | {_fmt_seconds(total_seconds)} |")
+    out.append("")
+    for name, title, res, secs, figs in sections:
+        out += [f"## {title}", "", f"*Module `pysph_front.validation.{name}`, "
+                f"{_fmt_seconds(secs)}.*", ""]
+        if res.text:
+            out += [res.text.strip(), ""]
+        for f in figs:
+            out += [f"![{f}]({f})", ""]
+    return "\n".join(out).rstrip() + "\n"
+
+
+def _anchor(title):
+    """The GitHub anchor of a '## title' heading."""
+    keep = "".join(c for c in title.lower() if c.isalnum() or c in " -_")
+    return keep.replace(" ", "-")
+
+
+def write_report(mode="full", out="report", work=None, only=None, modules=None, log=print):
+    """Run the validations and write the report folder.  Returns the path of
+    README.md.  modules: the validation modules (default: discover());
+    only: restrict to these module names."""
+    out = pathlib.Path(out)
+    work = pathlib.Path(work) if work is not None else pathlib.Path("runs") / "report"
+    mods = list(discover() if modules is None else modules)
+    if only:
+        unknown = set(only) - {module_name(m) for m in mods}
+        if unknown:
+            raise UnknownValidation(f"no validation named {', '.join(sorted(unknown))}; "
+                             f"validations: {', '.join(module_name(m) for m in mods)}")
+        mods = [m for m in mods if module_name(m) in only]
+    out.mkdir(parents=True, exist_ok=True)
+    for old in out.glob("*.png"):       # figures of an earlier report
+        old.unlink()
+    t0 = time.perf_counter()
+    sections = []
+    for mod in mods:
+        res, secs = run_validation(mod, mode, work, log)
+        name = module_name(mod)
+        figs = copy_figures(name, res, out)
+        title = getattr(mod, "TITLE", name)
+        sections.append((name, title, res, res.seconds or secs, figs))
+    total = time.perf_counter() - t0
+    try:
+        import pysph_front
+        version = pysph_front.__version__
+    except Exception:  # the report tool itself needs no compiled libsph
+        version = ""
+    command = command_line(mode, out, only)
+    readme = out / "README.md"
+    readme.write_text(render(sections, mode, command, total, version))
+    results = {"mode": mode, "command": command, "total_seconds": total,
+               "validations": [{"name": n, "title": t, "seconds": s, "figures": f,
+                                "rows": [dataclasses.asdict(r) for r in res.rows]}
+                               for n, t, res, s, f in sections]}
+    (out / "results.json").write_text(json.dumps(results, indent=2, default=str) + "\n")
+    log(f"sph report: {readme} ({len(mods)} validation(s), {_fmt_seconds(total)})")
+    return readme
+
+
+def main(mode="full", out="report", work=None, only=None):
+    """Entry point of ``sph report``: exit status 0, or 1 when a validation
+    failed to run (the report is written either way)."""
+    readme = write_report(mode, out, work, only, log=lambda s: print(s, file=sys.stderr,
+                                                                       flush=True))
+    data = json.loads((readme.parent / "results.json").read_text())
+    failed = [r for v in data["validations"] for r in v["rows"] if r["ours"] == "failed"]
+    return 1 if failed else 0

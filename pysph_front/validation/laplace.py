@@ -1,0 +1,260 @@
+"""Laplace law (issue 4, item 4; METHOD.md 8.3): the pressure jump of
+static drops is linear in 1/R, dp = (d - 1) sigma / R; sigma from the slope.
+
+Cases laplace2d / laplace3d (one drop each) are run at several sizes by
+overriding [particles] n: drop2d's block (dx = 1) / drop3d's cube
+(dx = 0.81) formed into a drop at rest, thermostatted to T = 0.2, then
+sampled over a window (residual breathing averages out).  dp is the
+mechanical pressure of the bulk (the particles within R/2 of the centre),
+from the virial of libsph's pair forces (analysis_surface.bulk_virial_pressure)
+minus the vacuum outside (0); R is the equimolar radius.  The fit
+dp = p0 + (d - 1) sigma / R gives sigma and p0 with least-squares
+uncertainties (scaled by the reduced chi^2 where the scatter exceeds the
+error bars).  The mean of libsph's pressure field over the bulk is fitted
+too and reported next to it.
+
+CASES.md's reference (an independent implementation of METHOD.md with the
+drop2d parameters): 2D sigma = 1.96 +- 0.21 over R = 8-16; drops with R
+below about 1.5 x the cohesive support 2H do not follow 1/R.  The radii here
+start at that bound (1.5 x 2H = 6).
+"""
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+
+from .. import analysis_surface as asf
+from ..errors import SphError
+from . import Result, Row
+from ._surface import figure, formed_drop, g, pm, sample_static
+
+TITLE = "Laplace law: the pressure jump of static drops against 1/R, and sigma"
+ORDER = 40
+
+CASES = {2: "laplace2d", 3: "laplace3d"}
+#: block sizes (edge, particles per axis) per mode and dimension: 2D blocks
+#: at dx = 1 give R = 0.42 n, 3D cubes at dx = 0.81 R = 0.51 n
+#: (3D: the 9^3, 14^3 and 16^3 cubes and lattice balls of R = 6-8 fail in
+#: the first time unit: their surface particles cool to T < 0 and the vdW
+#: pressure is refused; see the case file)
+BLOCKS = {"quick": {2: (20, 24, 28), 3: (8, 10)},
+          "full": {2: (20, 25, 30, 40, 50), 3: (8, 10, 12)}}
+#: formation time per mode and dimension (the 2D 30 x 30 block is round and
+#: its bulk pressure steady to 0.2% by t = 150; the 3D 12^3 cube still
+#: carries kinetic energy 1.5 (0.9 per mil of its cohesive energy) at t = 30)
+T_FORM = {"quick": {2: 80.0, 3: 15.0}, "full": {2: 150.0, 3: 50.0}}
+#: averaging window and samples after formation (residual breathing)
+T_AVERAGE = {"quick": {2: 16.0, 3: 4.0}, "full": {2: 30.0, 3: 10.0}}
+SAMPLES = {"quick": {2: 9, 3: 3}, "full": {2: 16, 3: 6}}
+#: CASES.md's 2D reference: sigma, its uncertainty, the radii it covers
+REF_SIGMA_2D = (1.96, 0.21, "R = 8-16")
+#: the radii of that reference (with some margin: our 40 x 40 block, R = 16.8)
+REF_RMAX = 17.0
+#: linear within the errors: reduced chi^2 below this (with the errors of
+#: the points, quenched disorder of each drop's particles included)
+CHI2_MAX = 3.0
+
+RESULT_FILE = "laplace_{mode}.json"
+
+
+def measure(mode, dims=(2, 3), cache=None, log=None):
+    """Form the static drops of ``mode`` (cached in ``cache``), sample and
+    fit: {dim: dict(points, fit, fit_eos, seconds, times)} (JSON-ready)."""
+    out = {}
+    for dim in dims:
+        t_form, t_avg, samples = T_FORM[mode][dim], T_AVERAGE[mode][dim], SAMPLES[mode][dim]
+        points = []
+        t0 = time.perf_counter()
+        failed = []
+        for n in BLOCKS[mode][dim]:
+            t1 = time.perf_counter()
+            try:
+                sim, _, _ = formed_drop(CASES[dim], n, t_form, cache=cache)
+            except SphError as exc:          # recorded, not raised: the others stand
+                failed.append({"block": n, "error": str(exc)})
+                continue
+            try:
+                st, _ = sample_static(sim, t_avg, samples)
+            finally:
+                sim.close()
+            st.update(block=n, seconds=time.perf_counter() - t1)
+            points.append(st)
+            if log:
+                log(f"laplace{dim}d n = {n}: R = {st['R']:.3f}, dp = {st['dp']:.4f} "
+                    f"+- {st['dp_err']:.4f} (EOS field {st['dp_eos']:.4f}), "
+                    f"{st['seconds']:.0f} s")
+        R = np.array([p["R"] for p in points])
+        fit = asf.laplace_fit(R, [p["dp"] for p in points], [p["dp_err"] for p in points], dim)
+        ref = R <= REF_RMAX
+        fit_ref = None
+        if dim == 2 and np.count_nonzero(ref) >= 3 and np.count_nonzero(ref) < R.size:
+            fit_ref = _clean(asf.laplace_fit(R[ref], [p["dp"] for p, k in zip(points, ref) if k],
+                                             [p["dp_err"] for p, k in zip(points, ref) if k], dim))
+        eos_err = [p["dp_eos_err"] if math.isfinite(p["dp_eos_err"]) and p["dp_eos_err"] > 0
+                   else 1e-3 for p in points]
+        fit_eos = asf.laplace_fit(R, [p["dp_eos"] for p in points], eos_err, dim)
+        out[dim] = {"points": points, "fit": _clean(fit), "fit_eos": _clean(fit_eos),
+                    "fit_ref_range": fit_ref, "failed": failed,
+                    "seconds": time.perf_counter() - t0,
+                    "times": {"t_form": t_form, "t_average": t_avg, "samples": samples}}
+    return out
+
+
+def _clean(fit):
+    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in fit.items()}
+
+
+def sigma_for(dim, mode, out_dir=None, cache=None, log=None):
+    """The Laplace fit (sigma, sigma_err, ...) and points for the
+    oscillation validation: read from this validation's result file when
+    the report has run it in the same mode (out_dir/../laplace/), else
+    measured now.  Returns (fit, points, where it came from)."""
+    if out_dir is not None:
+        f = pathlib.Path(out_dir).parent / "laplace" / RESULT_FILE.format(mode=mode)
+        if f.is_file():
+            data = json.loads(f.read_text())
+            if str(dim) in data:
+                return (data[str(dim)]["fit"], data[str(dim)]["points"],
+                        f"the Laplace validation ({mode})")
+    res = measure(mode, dims=(dim,), cache=cache, log=log)
+    return res[dim]["fit"], res[dim]["points"], f"the Laplace fit ({mode}, run here)"
+
+
+def _figure(path, res):
+    fig = figure(5.0 * len(res), 4.2)
+    axes = fig.subplots(1, len(res), squeeze=False)[0]
+    for ax, (dim, r) in zip(axes, sorted(res.items())):
+        pts, fit, fe = r["points"], r["fit"], r["fit_eos"]
+        x = 1 / np.array([p["R"] for p in pts])
+        k = dim - 1
+        ax.errorbar(x, [p["dp"] for p in pts], [p["dp_err"] for p in pts], fmt="o", color="C0",
+                    label="mechanical (pair-force virial)")
+        xx = np.linspace(0, x.max() * 1.1, 50)
+        ax.plot(xx, fit["p0"] + k * fit["sigma"] * xx, color="C0",
+                label=f"fit: σ = {pm(fit['sigma'], fit['sigma_err'])}")
+        ax.plot(x, [p["dp_eos"] - fe["p0"] for p in pts], "s", mfc="none", color="C1",
+                label=f"EOS pressure field − p0 ({g(fe['p0'], 3)}): σ = "
+                      f"{pm(fe['sigma'], fe['sigma_err'])}")
+        ax.plot(xx, k * fe["sigma"] * xx, "--", color="C1", lw=0.8)
+        if dim == 2:
+            ax.plot(xx, REF_SIGMA_2D[0] * xx, ":", color="k",
+                    label=f"CASES.md σ = {REF_SIGMA_2D[0]} (p0 = 0)")
+        ax.axvline(1 / (1.5 * 4.0), color="grey", lw=0.8, ls="--",
+                   label="R = 1.5 x 2H (CASES.md: off 1/R beyond)")
+        ax.set_xlabel("1 / R")
+        ax.set_ylabel("pressure jump dp")
+        ax.set_title(f"laplace{dim}d: dp = p0 + {'' if k == 1 else '2 '}σ / R")
+        ax.set_xlim(0, None)
+        ax.legend(fontsize=7, loc="upper left")
+    fig.savefig(path)
+    return str(path)
+
+
+def rows_for(dim, r):
+    fit, fe = r["fit"], r["fit_eos"]
+    case = CASES[dim]
+    law = "dp = p0 + σ/R" if dim == 2 else "dp = p0 + 2σ/R"
+    R = [p["R"] for p in r["points"]]
+    span = f"R = {min(R):.1f}-{max(R):.1f}, {len(R)} drops"
+    linear = fit["chi2_red"] <= CHI2_MAX and fit["sigma"] > 0
+    rows = [Row(case, f"surface tension σ (slope of the mechanical dp vs 1/R; {span})", law,
+                pm(fit["sigma"], fit["sigma_err"]),
+                f"relative uncertainty {fit['sigma_err'] / abs(fit['sigma']):.0%}"
+                if fit["sigma"] else "nan", ok=fit["sigma"] > 0)]
+    if dim == 2:
+        ref, ref_err, where = REF_SIGMA_2D
+        dev = fit["sigma"] - ref
+        comb = math.hypot(fit["sigma_err"], ref_err)
+        rows.append(Row(case, "σ against CASES.md's reference",
+                        f"σ = {ref} ± {ref_err} ({where}, independent implementation)",
+                        pm(fit["sigma"], fit["sigma_err"]),
+                        f"{dev / ref:+.0%} ({dev / comb:+.1f} combined σ)",
+                        ok=abs(dev) <= 2 * comb))
+        fr = r.get("fit_ref_range")
+        if fr:
+            dev = fr["sigma"] - ref
+            comb = math.hypot(fr["sigma_err"], ref_err)
+            rows.append(Row(case, f"σ over CASES.md's radii only (R ≤ {REF_RMAX:g}, "
+                            f"{fr['dof'] + 2} drops)",
+                            f"σ = {ref} ± {ref_err} ({where})",
+                            pm(fr["sigma"], fr["sigma_err"])
+                            + f", p0 = {pm(fr['p0'], fr['p0_err'])}",
+                            f"{dev / ref:+.0%} ({dev / comb:+.1f} combined σ)",
+                            ok=abs(dev) <= 2 * comb))
+    rows.append(Row(case, "linearity of dp in 1/R", "straight line within the errors",
+                    f"χ²/dof = {g(fit['chi2_red'], 3)}, R² = {g(fit['r2'], 4)}",
+                    f"χ²/dof ≤ {CHI2_MAX:g}: {'yes' if linear else 'no'}", ok=linear))
+    rows.append(Row(case, "intercept p0 (dp at 1/R = 0)", "0 (vacuum outside the drop)",
+                    pm(fit["p0"], fit["p0_err"]),
+                    f"{fit['p0'] / fit['p0_err']:+.1f} σ from 0" if fit["p0_err"] > 0 else "nan",
+                    ok=abs(fit["p0"]) <= 3 * fit["p0_err"]))
+    rows.append(Row(case, "σ from libsph's pressure field (bulk mean) instead", law,
+                    pm(fe["sigma"], fe["sigma_err"]) + f", p0 = {g(fe['p0'], 3)}",
+                    f"{(fe['sigma'] - fit['sigma']) / fit['sigma']:+.0%} against the "
+                    "mechanical σ (see text)", ok=True))
+    return rows
+
+
+def _text(mode, res):
+    lines = [
+        "Static drops (cases `laplace2d`, `laplace3d`; one drop per case file, the block "
+        "size overridden per drop): drop2d's square block at dx = 1 (rho = 1) contracted into "
+        "a drop / drop3d's cube at dx = 0.81 rounded, thermostatted to T = 0.2 (scaling, "
+        "tau = 5), then sampled over a window; drop2d's physics (hyperbolic h = 1, H = 2, "
+        "eta = 1, zeta = 0.1, kappa = 5, dt = 0.01). Formed drops, not lattice discs cut at "
+        "the liquid density: those stay crystalline and deform plastically (see the "
+        "oscillation section).",
+        "",
+        "**The pressure jump.** dp is the mechanical pressure of the bulk (the particles "
+        "within R/2 of the centre): the virial of libsph's pair forces (short-range "
+        "repulsion and long-range cohesion) per particle volume m/rhoH, i.e. the force per "
+        "area the particles transmit, minus the pressure outside (vacuum: 0; the binodal "
+        "vapour pressure at T = 0.2 is 1.6e-8). The bulk mean of libsph's `pressure` field, "
+        "p(rho, T) - a rhoH^2, is not that stress: rho is continuity density started from "
+        "the summation with the hyperbolic kernel's cusp, 5-6% above the number density, so "
+        "the field overstates the repulsion by about p_rep (1 - (rhoH/rho)^2) = 7.6 x 0.1 "
+        "~ 0.75-0.9 (in the formed drop2d drop it reads 1.14 where the forces transmit "
+        "0.27). It "
+        "is fitted too (a p0 absorbs most of that offset) and shown in the figure.  R is the "
+        "equimolar radius (N m = rho pi R^2 / 4/3 pi R^3 rho, rho the bulk rhoH).",
+        "",
+        "Uncertainties: each drop's dp carries the spread of its particles' pressures over "
+        "sqrt(n) (the particles are frozen in place, so this quenched disorder does not "
+        "average out in time), the spread of dp over bulk radii 0.35-0.65 R (where the bulk "
+        "ends) and the standard error of the time series; the fit's parameter errors are "
+        "scaled by the reduced chi^2 where that exceeds 1.",
+        "",
+    ]
+    for dim, r in sorted(res.items()):
+        fit = r["fit"]
+        lines.append(f"**{CASES[dim]}** ({mode}; formed to t = {r['times']['t_form']:g}, "
+                     f"average over t = {r['times']['t_average']:g}, "
+                     f"{r['times']['samples']} samples; {r['seconds']:.0f} s):")
+        lines.append("")
+        lines.append("| block | N | R (equimolar) | rho bulk | density field | T | dp mechanical "
+                     "| dp fit | dp EOS field |")
+        lines.append("|---|---|---|---|---|---|---|---|---|")
+        for p in r["points"]:
+            lines.append(f"| {p['block']} | {p['n_drop']} | {p['R']:.3f} | {p['rho']:.4f} "
+                         f"| {p['rho_field']:.4f} | {p['T']:.4f} | {pm(p['dp'], p['dp_err'])} "
+                         f"| {fit['p0'] + (dim - 1) * fit['sigma'] / p['R']:.4f} "
+                         f"| {p['dp_eos']:.4f} |")
+        for f in r.get("failed", []):
+            lines.append(f"- block {f['block']}: failed ({f['error']})")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def validate(mode, out_dir):
+    t0 = time.perf_counter()
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    res = measure(mode, cache=out_dir.parent / "_surface_drops")
+    (out_dir / RESULT_FILE.format(mode=mode)).write_text(
+        json.dumps({str(k): v for k, v in res.items()}, indent=1, default=float))
+    rows = [row for dim in sorted(res) for row in rows_for(dim, res[dim])]
+    fig = _figure(out_dir / "laplace_dp_vs_inverse_radius.png", res)
+    return Result(rows=rows, figures=[fig], text=_text(mode, res),
+                  seconds=time.perf_counter() - t0)

@@ -1,0 +1,226 @@
+"""taylor_green: the decay of the 2D Taylor-Green vortex array
+(cases/taylor_green.toml; issue 5).
+
+u = U sin(k x) cos(k y), v = -U cos(k x) sin(k y), k = 2 pi / L, in a
+periodic box of side L: each velocity component is an eigenfunction of the
+Laplacian with eigenvalue -|k|^2 = -2 k^2 = -8 pi^2 / L^2 and the
+nonlinear term is a pure gradient (balanced by the pressure
+p = -rho U^2/4 (cos 2kx + cos 2ky)), so the flow keeps its shape and decays
+as u ~ exp(-nu |k|^2 t): the kinetic energy as exp(-2 nu |k|^2 t) =
+exp(-16 pi^2 nu t / L^2).  We fit log KE(t) by a straight line over the
+run and report the relative error of the slope.
+
+Two Reynolds numbers Re = U L / nu (U = L = 1, c0 = 10 U, quintic spline,
+h = 1.3 dx):
+
+- Re = 10 (eta = 0.1, to t = 0.2, KE / 24): the flow decays before the
+  particle lattice is distorted; the error is that of libsph's viscous
+  operator (divergence of the SPH velocity gradient), which smooths the
+  field over the kernel: second order.  Measured: -22.9%, -6.0%, -1.33% at
+  N = 16, 32, 64 (C / N^2, C = 55 to 61); the viscous acceleration at t = 0
+  is low by the same -6.0% / -1.4%.  Tolerance 1.35 x 60 / N^2.
+- Re = 100 (the case file and the standard benchmark, to t = 1): the
+  strain of the vortex array stretches the lattice (by e^(2 pi U t/L) at the
+  stagnation points) and without particle shifting or a transport-velocity
+  correction the particles pair and disorder from t ~ 0.2 (the smallest
+  pair distance falls to 0.05 dx by t = 0.4 inviscid, with energy
+  conserved to 0.2%); the disorder's kinetic energy then dominates and the
+  fitted rate is off by tens of percent, with no convergence in N.  This is
+  reported as a disagreement (not within tolerance), not tuned away.
+"""
+import math
+
+import numpy as np
+
+from ..case_build import load_case
+from . import Result, Row
+from ._analytic import figure, g, order, pct, run
+
+TITLE = "Taylor-Green vortex: kinetic energy decay rate against exp(-16 pi^2 nu t / L^2)"
+ORDER = 62
+
+CASE = "taylor_green"
+#: Re = 10: |rate error| <= TOL_C / N^2 (second order; measured C = 55-61)
+TOL_C = 1.35 * 60.0
+#: Re = 100: the target a converging scheme should meet (not met: see above)
+TARGET_RE100 = 0.10
+
+
+def exact_rate(nu, L=1.0):
+    return 16.0 * math.pi**2 * nu / L**2
+
+
+def _mode(pos, L=1.0):
+    k = 2.0 * math.pi / L
+    return np.stack([np.sin(k * pos[:, 0]) * np.cos(k * pos[:, 1]),
+                     -np.cos(k * pos[:, 0]) * np.sin(k * pos[:, 1])], axis=1)
+
+
+def record(sim):
+    """(kinetic energy, kinetic energy of the Taylor-Green mode, min pair
+    distance): the mode's share is the least-squares amplitude of the
+    velocity on the mode at the particles."""
+    pos, vel, m = sim.field("position"), sim.field("velocity"), sim.field("mass")
+    mode = _mode(pos)
+    mm = np.sum(m[:, None] * mode * mode)
+    amp = np.sum(m[:, None] * vel * mode) / mm
+    d = sim.diagnostics()
+    return d["kinetic"], 0.5 * amp * amp * mm, d["min_pair_distance"]
+
+
+def fit_rate(t, ke):
+    """-slope of log KE(t), least squares."""
+    t, ke = np.asarray(t), np.asarray(ke)
+    return float(-np.polyfit(t, np.log(ke), 1)[0])
+
+
+def overrides(N, eta=None, t_end=None):
+    dx = 1.0 / N
+    o = {"particles.n": [N, N], "particles.dx": dx, "particles.mass": dx * dx,
+         "kernel.h": 1.3 * dx}
+    if eta is not None:
+        o["physics.eta"] = eta
+    return o
+
+
+def tg_pressure_density(sim, U=1.0, L=1.0):
+    """Start from the Taylor-Green pressure p = -rho0 U^2/4 (cos 2kx +
+    cos 2ky) instead of p = 0: the density from the inverse Tait EOS
+    rho = rho0 (1 + p/B)^(1/gamma), B = rho0 c0^2 / gamma (set before
+    init).  Without it the pressure builds up acoustically, which costs a
+    Mach-number-dependent -0.7% on the fitted rate at Re = 10."""
+    pos = sim.field("position")
+    rho0, c0, gam = sim.get("rho0"), sim.get("c0"), sim.get("gamma")
+    k = 2.0 * math.pi / L
+    p = -0.25 * rho0 * U**2 * (np.cos(2 * k * pos[:, 0]) + np.cos(2 * k * pos[:, 1]))
+    sim.set_field("density", rho0 * (1.0 + p * gam / (rho0 * c0**2)) ** (1.0 / gam))
+
+
+def decay(N, eta, t_end, pressure=True):
+    r = run(CASE, t_end, every=t_end / 40, record=record,
+            setup=tg_pressure_density if pressure else None, **overrides(N, eta))
+    t = np.array([s[0] for s in r.records])
+    ke = np.array([s[1][0] for s in r.records])
+    mode = np.array([s[1][1] for s in r.records])
+    nu = eta / 1.0
+    rate = fit_rate(t, ke)
+    r.t, r.ke, r.ke_mode, r.N, r.nu = t, ke, mode, N, nu
+    r.rate, r.exact = rate, exact_rate(nu)
+    r.err = rate / r.exact - 1
+    r.noise = float(1 - mode[-1] / ke[-1])
+    r.min_pair = float(min(s[1][2] for s in r.records[1:])) * N
+    return r
+
+
+def viscous_acceleration(N, eta=0.1):
+    """The viscous part of the acceleration at t = 0 (run with eta minus
+    run without), projected on the exact -nu |k|^2 u: ratio."""
+    acc = {}
+    for e in (0.0, eta):
+        with load_case(CASE, **{**overrides(N, e), "physics.threads": 1}) as sim:
+            sim.init()
+            acc[e] = sim.field("acceleration")
+            vel = sim.field("velocity")
+    visc = acc[eta] - acc[0.0]
+    exact = -(eta / 1.0) * 8.0 * math.pi**2 * vel
+    return float(np.sum(visc * exact) / np.sum(exact * exact))
+
+
+def analytic_report(name, sim, history=None):
+    """For `sph run taylor_green`: the decay rate fitted to the run's
+    kinetic-energy history."""
+    nu = sim.get("eta") / sim.get("rho0")
+    L = sim.get("box_max_x") - sim.get("box_min_x")
+    ex = exact_rate(nu, L)
+    out = {"reference": "KE ~ exp(-16 pi^2 nu t / L^2)", "exact_rate": ex}
+    rows = history.rows if history is not None else []
+    if len(rows) >= 3:
+        t = np.array([r["time"] for r in rows])
+        ke = np.array([r["kinetic"] for r in rows])
+        rate = fit_rate(t, ke)
+        out.update(rate=rate, error=rate / ex - 1)
+        out["lines"] = [f"kinetic energy decay rate (fit of log KE over t = 0..{t[-1]:.4g}): "
+                        f"{rate:.4f} vs exact 16 pi^2 nu / L^2 = {ex:.4f} "
+                        f"({pct(rate / ex - 1)})"]
+    else:
+        out["lines"] = [f"exact decay rate 16 pi^2 nu / L^2 = {ex:.4f} (too few history rows "
+                        "to fit)"]
+    return out
+
+
+def validate(mode, out_dir):
+    quick = mode == "quick"
+    n10 = (16, 32, 64)
+    n100 = (32, 50) if quick else (32, 50, 64, 100)
+    re10 = {N: decay(N, 0.1, 0.2) for N in n10}
+    re10_p0 = decay(32, 0.1, 0.2, pressure=False)
+    re100 = {N: decay(N, 0.01, 1.0) for N in n100}
+    va = {N: viscous_acceleration(N) for N in (32, 64)}
+    rows = []
+    for N, r in re10.items():
+        tol = TOL_C / N**2
+        rows.append(Row(CASE, f"Re = 10: KE decay rate, t = 0..0.2 (N = {N}^2)",
+                        f"16 pi^2 nu = {r.exact:.4f}; |error| <= {100 * tol:.1f}% "
+                        "(1.35 x 60 / N^2, second order)", g(r.rate), pct(r.err),
+                        abs(r.err) <= tol))
+    p = order(abs(re10[32].err), abs(re10[64].err))
+    rows.append(Row(CASE, "Re = 10: convergence order of the rate error, N = 32 -> 64",
+                    "2 (kernel smoothing of the viscous operator); 1.5 to 2.5", g(p, 3), "n/a",
+                    1.5 <= p <= 2.5))
+    rows.append(Row(CASE, "Re = 10: KE decay rate starting from p = 0 (the case file's "
+                    "start; N = 32^2)", f"16 pi^2 nu; |error| <= {100 * TOL_C / 32**2:.1f}%",
+                    g(re10_p0.rate), pct(re10_p0.err), abs(re10_p0.err) <= TOL_C / 32**2))
+    for N, ratio in va.items():
+        tol = TOL_C / N**2
+        rows.append(Row(CASE, f"viscous acceleration at t = 0 / exact -nu |k|^2 u (N = {N}^2)",
+                        f"1; |error| <= {100 * tol:.1f}%", g(ratio, 4), pct(ratio - 1),
+                        abs(ratio - 1) <= tol))
+    for N, r in re100.items():
+        rows.append(Row(CASE, f"Re = 100: KE decay rate, t = 0..1 (N = {N}^2)",
+                        f"16 pi^2 nu = {r.exact:.4f}; a converging scheme: within "
+                        f"{100 * TARGET_RE100:.0f}%", g(r.rate), pct(r.err),
+                        abs(r.err) <= TARGET_RE100))
+        rows.append(Row(CASE, f"Re = 100: kinetic energy outside the Taylor-Green mode at "
+                        f"t = 1 (N = {N}^2)", "0 (the mode keeps its shape); below 10%",
+                        g(r.noise, 3), f"min pair {r.min_pair:.3f} dx", r.noise < 0.1))
+    path = out_dir / "taylor_green.png"
+    fig = figure(11, 4.4)
+    a1, a2 = fig.subplots(1, 2)
+    for ax, rs, title in ((a1, re10, "Re = 10"), (a2, re100, "Re = 100")):
+        for N, r in rs.items():
+            ax.semilogy(r.t, r.ke / r.ke[0], "-", label=f"N = {N}: total ({pct(r.err, 1)})")
+            ax.semilogy(r.t, r.ke_mode / r.ke[0], ":", color=ax.lines[-1].get_color(),
+                        label=f"N = {N}: Taylor-Green mode")
+        r = next(iter(rs.values()))
+        ax.semilogy(r.t, np.exp(-r.exact * r.t), "k-", lw=1.2, label="exp(-16 pi^2 nu t)")
+        ax.set_xlabel("t")
+        ax.set_ylabel("KE / KE(0)")
+        ax.set_title(f"{title}: kinetic energy", fontsize=9)
+        ax.legend(fontsize=6)
+    fig.savefig(path)
+    text = ["`sph run taylor_green` (cases/taylor_green.toml: Re = 100, 50 x 50).  U = L = 1, "
+            "c0 = 10 U, Tait gamma = 7, quintic spline h = 1.3 dx, leapfrog, adaptive step; "
+            "rate fitted to log KE at 41 times over the run.  The runs start from the "
+            "Taylor-Green pressure (density from the inverse Tait EOS, set before init); the "
+            "case file starts from p = 0, as PySPH's example effectively does (Re = 10, "
+            f"N = 32 from p = 0: {pct(re10_p0.err)}).", "",
+            "| Re | N | steps | fitted rate | exact | error | KE outside mode at end | "
+            "min pair / dx | wall s |", "|---|---|---|---|---|---|---|---|---|"]
+    for Re, rs in ((10, re10), (100, re100)):
+        for N, r in rs.items():
+            text.append(f"| {Re} | {N}^2 | {r.steps} | {r.rate:.4f} | {r.exact:.4f} | "
+                        f"{pct(r.err)} | {r.noise:.3f} | {r.min_pair:.3f} | {r.seconds:.1f} |")
+    text += ["", "Re = 10 converges at second order: the error is the kernel smoothing of the "
+             "viscous operator (the t = 0 viscous acceleration is low by the same amount).  "
+             "At Re = 100 the particles disorder (the strain of the vortices stretches the "
+             "lattice; pairs form at the stagnation points) and the kinetic energy of the "
+             "disorder takes over, so the rate neither matches nor converges.  Tried without "
+             "effect on that (N = 32): the initial Taylor-Green pressure field, summation "
+             "density, background pressure, c0 = 20, smaller time steps, the midpoint "
+             "integrator, artificial stress, the cubic spline, Wendland C4 and the hyperbolic "
+             "kernel.  What the standard benchmark needs from libsph: particle shifting or a "
+             "transport-velocity formulation (Adami et al. 2013), and a pairwise "
+             "(Morris 1997) viscosity that damps particle-scale noise."]
+    if quick:
+        text.append("\n*Quick mode: Re = 100 at N = 32, 50 (full: 32, 50, 64, 100).*")
+    return Result(rows=rows, figures=[path], text="\n".join(text))

@@ -1,0 +1,72 @@
+"""`sph report --quick` end to end: every discovered validation runs, the
+report folder has README.md with one table, the figures and the run times,
+and every row of the table has a measured number."""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+
+from pysph_front.validation import discover
+
+NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+#: quick mode: "a few minutes" for the whole report on 2 cores (each
+#: validation about a minute, see pysph_front/validation/__init__.py); the
+#: bound is three times that, so a machine shared with other jobs does not
+#: make the test flaky, and still catches a validation that runs its full
+#: mode in quick mode
+QUICK_BUDGET_S = 900
+
+
+def measured(text):
+    """Whether a table cell holds a finite measured number."""
+    if not text or text.strip().lower() in ("failed", "n/a", "nan", "-", "—"):
+        return False
+    nums = [float(m.group(0)) for m in NUMBER.finditer(text)]
+    return any(math.isfinite(x) for x in nums) and "nan" not in text.lower().split()
+
+
+def test_sph_report_quick(tmp_path):
+    out, work = tmp_path / "report", tmp_path / "work"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    t0 = time.perf_counter()
+    cpu0 = os.times()
+    proc = subprocess.run([sys.executable, "-P", "-m", "pysph_front", "report", "--quick",
+                           "--out", str(out), "--work", str(work)],
+                          capture_output=True, text=True, env=env, cwd=tmp_path)
+    wall = time.perf_counter() - t0
+    cpu1 = os.times()
+    cpu = (cpu1.children_user - cpu0.children_user) + (cpu1.children_system
+                                                       - cpu0.children_system)
+    print(proc.stderr[-4000:])
+    print(f"sph report --quick: wall {wall:.0f} s, CPU {cpu:.0f} s")
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    readme = (out / "README.md").read_text()
+    data = json.loads((out / "results.json").read_text())
+    assert data["mode"] == "quick" and data["command"].startswith("sph report --quick")
+    names = [v["name"] for v in data["validations"]]
+    assert names == [m.__name__.rsplit(".", 1)[-1] for m in discover()]
+    rows = [r for v in data["validations"] for r in v["rows"]]
+    assert rows
+    empty = [f"{r['case']}: {r['quantity']} = {r['ours']!r}" for r in rows
+             if not measured(r["ours"])]
+    assert not empty, "rows without a measured number:\n" + "\n".join(empty)
+    # one table with every row, the run times, the command, the figures
+    assert readme.count("| case | quantity | law or paper claim | ours | error | ok |") == 1
+    assert "## Run times" in readme and "sph report --quick" in readme
+    for v in data["validations"]:
+        assert v["seconds"] > 0
+        for f in v["figures"]:
+            assert (out / f).stat().st_size > 1000 and f"]({f})" in readme
+    figures = {f for v in data["validations"] for f in v["figures"]}
+    assert {"formation_profiles.png", "kernels_side_by_side.png",
+            "heatflux_smoothness.png", "conservation_drift.png"} <= figures
+    # the physics this report's own validations assert
+    by = {(r["case"], r["quantity"]): r for r in rows}
+    verdict = [r for (c, q), r in by.items() if q.startswith("pairing: hyperbolic vs")]
+    assert verdict and verdict[0]["ok"], verdict
+    momentum = [r for (c, q), r in by.items() if q.startswith("momentum drift")]
+    assert momentum and all(r["ok"] for r in momentum), momentum
+    assert wall < QUICK_BUDGET_S, f"quick report took {wall:.0f} s (CPU {cpu:.0f} s)"

@@ -1,0 +1,180 @@
+"""The report tool (pysph_front.report, `sph report`) on fake validation
+modules: the table, the README sections, figures, run times, failures."""
+import json
+import math
+import re
+import types
+
+import pytest
+
+from pysph_front import cli, report
+from pysph_front.validation import Result, Row, discover
+
+
+def fake_module(name, rows, figures=(), text="", order=50, fail=None, title=None):
+    mod = types.ModuleType(f"pysph_front.validation.{name}")
+    mod.TITLE = title or f"The {name} validation"
+    mod.ORDER = order
+    calls = []
+
+    def validate(mode, out_dir):
+        calls.append((mode, out_dir))
+        if fail:
+            raise fail
+        figs = []
+        for f in figures:
+            p = out_dir / f
+            p.write_bytes(b"\x89PNG\r\n\x1a\n fake")
+            figs.append(p)
+        return Result(rows=list(rows), figures=figs, text=text)
+    mod.validate = validate
+    mod.calls = calls
+    return mod
+
+
+def test_format_table_columns_and_escaping():
+    rows = [Row("laplace2d", "sigma | slope", "dp = sigma / R", "1.96 +- 0.21", "+2.0%"),
+            Row("drop2d", "radius\nfrom area", "about 8.2", "8.18", "-0.2%", ok=False)]
+    t = report.format_table(rows).splitlines()
+    assert t[0] == "| case | quantity | law or paper claim | ours | error | ok |"
+    assert t[1] == "|---|---|---|---|---|---|"
+    assert t[2] == r"| laplace2d | sigma \| slope | dp = sigma / R | 1.96 +- 0.21 | +2.0% | yes |"
+    assert t[3] == "| drop2d | radius from area | about 8.2 | 8.18 | -0.2% | **no** |"
+    # every line has the same number of unescaped separators
+    for line in t:
+        assert len(re.findall(r"(?<!\\)\|", line)) == 7
+
+
+def test_format_table_accepts_dicts():
+    row = {"case": "c", "quantity": "q", "law": "l", "ours": "1", "error": "0"}
+    assert report.format_table([row]).splitlines()[2] == "| c | q | l | 1 | 0 | yes |"
+
+
+def test_report_writes_readme_figures_and_json(tmp_path):
+    a = fake_module("alpha", [Row("caseA", "x", "x = 1", "1.01", "+1%")],
+                    figures=["plot.png"], text="Alpha used h = 1.", order=1)
+    b = fake_module("beta", [Row("caseB", "y", "y < 2", "3.5", "+75%", ok=False)],
+                    figures=["beta_fig.png"], order=2)
+    out, work = tmp_path / "report", tmp_path / "work"
+    readme = report.write_report("quick", out, work, modules=[a, b], log=lambda s: None)
+    text = readme.read_text()
+    assert a.calls[0][0] == "quick" and a.calls[0][1] == work / "alpha"
+    assert "    sph report --quick --out " in text          # the command that regenerates it
+    assert "| caseA | x | x = 1 | 1.01 | +1% | yes |" in text
+    assert "| caseB | y | y < 2 | 3.5 | +75% | **no** |" in text
+    # one table with both rows before the per-validation sections
+    results = text.index("## Results")
+    assert text.index("| caseA |", results) < text.index("| caseB |", results) \
+        < text.index("## The alpha validation")
+    assert "Alpha used h = 1." in text
+    assert "## Run times" in text and "| **total** |" in text
+    # figures copied with the module prefix (not doubled), linked from the README
+    assert (out / "alpha_plot.png").exists() and (out / "beta_fig.png").exists()
+    assert "![alpha_plot.png](alpha_plot.png)" in text
+    assert "![beta_fig.png](beta_fig.png)" in text
+    data = json.loads((out / "results.json").read_text())
+    assert data["mode"] == "quick" and data["total_seconds"] >= 0
+    assert [v["name"] for v in data["validations"]] == ["alpha", "beta"]
+    assert data["validations"][1]["rows"][0]["ok"] is False
+    assert "1 outside it" in text
+
+
+def test_report_full_mode_command_and_stale_figures(tmp_path):
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "old_figure.png").write_bytes(b"old")
+    a = fake_module("alpha", [Row("c", "q", "l", "1", "0")])
+    text = report.write_report("full", out, tmp_path / "w", modules=[a],
+                               log=lambda s: None).read_text()
+    assert not (out / "old_figure.png").exists()
+    assert "Mode **full**" in text
+    assert f"    sph report --out {out}\n" in text
+    assert report.command_line("full", "report") == "sph report"
+    assert report.command_line("quick", "report", ["kernels"]) == "sph report --quick --only kernels"
+
+
+def test_failed_validation_is_reported_not_raised(tmp_path):
+    good = fake_module("good", [Row("c", "q", "l", "1", "0")], order=1)
+    bad = fake_module("bad", [], fail=RuntimeError("boom"), order=2)
+    out = tmp_path / "r"
+    text = report.write_report("quick", out, tmp_path / "w", modules=[good, bad],
+                               log=lambda s: None).read_text()
+    assert "| bad | validation run | runs to the end | failed | RuntimeError: boom | **no** |" in text
+    assert "RuntimeError: boom" in text and "Traceback" in text
+    assert "| c | q | l | 1 | 0 | yes |" in text
+
+
+def test_only_selects_and_rejects(tmp_path):
+    a = fake_module("alpha", [Row("a", "q", "l", "1", "0")])
+    b = fake_module("beta", [Row("b", "q", "l", "2", "0")])
+    text = report.write_report("quick", tmp_path / "r", tmp_path / "w", only=["beta"],
+                               modules=[a, b], log=lambda s: None).read_text()
+    assert "| b |" in text and "| a |" not in text and not a.calls
+    with pytest.raises(report.UnknownValidation, match="gamma"):
+        report.write_report("quick", tmp_path / "r", tmp_path / "w", only=["gamma"],
+                            modules=[a, b], log=lambda s: None)
+
+
+def test_main_exit_status(tmp_path, monkeypatch):
+    bad = fake_module("bad", [], fail=ValueError("no"))
+    monkeypatch.setattr(report, "discover", lambda: [bad])
+    assert report.main("quick", tmp_path / "r", tmp_path / "w") == 1
+    good = fake_module("good", [Row("c", "q", "l", "1", "0")])
+    monkeypatch.setattr(report, "discover", lambda: [good])
+    assert report.main("quick", tmp_path / "r", tmp_path / "w") == 0
+
+
+def test_cli_report(tmp_path, monkeypatch, capsys):
+    good = fake_module("good", [Row("c", "q", "l", "1", "0")], figures=["f.png"])
+    monkeypatch.setattr(report, "discover", lambda: [good])
+    out = tmp_path / "rep"
+    assert cli.main(["report", "--quick", "--out", str(out), "--work", str(tmp_path / "w")]) == 0
+    assert (out / "README.md").exists() and (out / "good_f.png").exists()
+    assert "sph report: good" in capsys.readouterr().err
+    assert cli.main(["report", "--only", "nope", "--out", str(out)]) == 2
+    assert "no validation named nope" in capsys.readouterr().err
+    args = cli.build_parser().parse_args(["report"])
+    assert args.out == "report" and not args.quick and args.work is None
+
+
+def test_rows_are_normalised(tmp_path):
+    import numpy as np
+    mod = fake_module("num", [Row("c", "q", "l", 1.25, np.float64(0.5), ok=np.bool_(False)),
+                              {"case": "d", "quantity": "q", "law": "l", "ours": "2",
+                               "error": "0"}])
+    out = tmp_path / "r"
+    text = report.write_report("quick", out, tmp_path / "w", modules=[mod],
+                               log=lambda s: None).read_text()
+    assert "| c | q | l | 1.25 | 0.5 | **no** |" in text and "| d | q | l | 2 | 0 | yes |" in text
+    rows = json.loads((out / "results.json").read_text())["validations"][0]["rows"]
+    assert rows[0]["ok"] is False and rows[0]["ours"] == "1.25"
+
+
+def test_a_validation_without_rows_shows(tmp_path):
+    res, _ = report.run_validation(fake_module("empty", []), "quick", tmp_path,
+                                   log=lambda s: None)
+    assert [(r.case, r.ours, r.ok) for r in res.rows] == [("empty", "none", False)]
+
+
+def test_rows_of_a_bad_result_type(tmp_path):
+    mod = fake_module("odd", [])
+    mod.validate = lambda mode, out_dir: {"rows": []}
+    res, _ = report.run_validation(mod, "quick", tmp_path, log=lambda s: None)
+    assert res.rows[0].ours == "failed" and "TypeError" in res.rows[0].error
+
+
+def test_discover_finds_the_validations():
+    mods = discover()
+    names = [report.module_name(m) for m in mods]
+    for name in ("formation", "kernels", "heatflux", "conservation"):
+        assert name in names
+    assert all(callable(m.validate) and isinstance(m.TITLE, str) for m in mods)
+    orders = [getattr(m, "ORDER", 100) for m in mods]
+    assert orders == sorted(orders)
+    assert "_drop_runs" not in names
+
+
+def test_fmt_helpers():
+    from pysph_front.validation._drop_runs import g, pct
+    assert g(8.18412) == "8.184" and g(float("nan")) == "nan" and g(None) == "nan"
+    assert pct(0.0034) == "+0.34%" and pct(-0.071) == "-7.10%" and pct(math.inf) == "nan"
