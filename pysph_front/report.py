@@ -129,6 +129,13 @@ def command_line(mode, out, only=None):
     return cmd
 
 
+def _other_mode(command, mode):
+    """The command of the other mode, same options."""
+    if mode == "quick":
+        return command.replace("sph report --quick", "sph report", 1)
+    return command.replace("sph report", "sph report --quick", 1)
+
+
 def _machine():
     try:
         cores = len(os.sched_getaffinity(0))
@@ -153,7 +160,10 @@ def render(sections, mode, command, total_seconds, version=""):
            + f"; {len(rows)} rows, {len(rows) - n_bad} within the tolerance their "
            f"validation justifies, {n_bad} outside it (see the sections below).", "",
            "Regenerate (from the repository root, with pysph_front importable):", "",
-           f"    {command}", "",
+           f"    {command:<27s} # this report ({_fmt_seconds(total_seconds)} here)",
+           f"    {_other_mode(command, mode):<27s} # "
+           + ("the full resolutions (see the run times of a full report)" if mode == "quick"
+              else "small drops, short runs: a few minutes"), "",
            f"Total run time {_fmt_seconds(total_seconds)} on {_machine()}"
            + (f"; libsph {version}" if version else "") + ".", "",
            "## Results", "", format_table(rows), "",
@@ -212,8 +222,10 @@ def write_report(mode="full", out="report", work=None, only=None, modules=None, 
     readme = out / "README.md"
     readme.write_text(render(sections, mode, command, total, version))
     results = {"mode": mode, "command": command, "total_seconds": total,
+               "machine": _machine(), "version": version,
                "validations": [{"name": n, "title": t, "seconds": s, "figures": f,
-                                "rows": [dataclasses.asdict(r) for r in res.rows]}
+                                "rows": [dataclasses.asdict(r) for r in res.rows],
+                                "text": res.text}
                                for n, t, res, s, f in sections]}
     (out / "results.json").write_text(json.dumps(results, indent=2, default=str) + "\n")
     log(f"sph report: {readme} ({len(mods)} validation(s), {_fmt_seconds(total)})")

@@ -60,6 +60,7 @@ def test_report_writes_readme_figures_and_json(tmp_path):
     text = readme.read_text()
     assert a.calls[0][0] == "quick" and a.calls[0][1] == work / "alpha"
     assert "    sph report --quick --out " in text          # the command that regenerates it
+    assert re.search(r"^    sph report --out \S+ +# the full resolutions", text, re.M)
     assert "| caseA | x | x = 1 | 1.01 | +1% | yes |" in text
     assert "| caseB | y | y < 2 | 3.5 | +75% | **no** |" in text
     # one table with both rows before the per-validation sections
@@ -88,7 +89,9 @@ def test_report_full_mode_command_and_stale_figures(tmp_path):
                                log=lambda s: None).read_text()
     assert not (out / "old_figure.png").exists()
     assert "Mode **full**" in text
-    assert f"    sph report --out {out}\n" in text
+    assert re.search(rf"^    sph report --out {re.escape(str(out))} +# this report \(", text, re.M)
+    assert re.search(rf"^    sph report --quick --out {re.escape(str(out))} +# small drops", text,
+                     re.M)
     assert report.command_line("full", "report") == "sph report"
     assert report.command_line("quick", "report", ["kernels"]) == "sph report --quick --only kernels"
 
