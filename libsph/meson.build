@@ -24,6 +24,7 @@ sph_sources = files(
   'src/errors.c',
   'src/params.c',
   'src/sim.c',
+  'src/parallel.c',
   'src/particles.c',
   'src/fields.c',
   'src/neighbours.c',

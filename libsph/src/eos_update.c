@@ -1,6 +1,7 @@
 /*
  * eos_update.c - thermodynamics of owned particles through the EOS table's
- * array functions (one call per quantity per step, never per particle).
+ * array functions (per step one call per quantity - one per thread and
+ * quantity for built-in tables - never one per particle).
  *
  * Temperature is read from e with the short-range density by default
  * (METHOD.md 3: T = (e + a rho)/k for vdw); the option
@@ -9,6 +10,8 @@
  */
 #include <math.h>
 #include <string.h>
+#include "eos/eos_registry.h"
+#include "parallel.h"
 #include "sim.h"
 
 static const double *temperature_density_array(const sph_sim *sim)
@@ -18,42 +21,79 @@ static const double *temperature_density_array(const sph_sim *sim)
     return sim->pa.rho;
 }
 
-static int callback_failed(sph_sim *sim, const char *what)
+typedef enum { EOS_TEMPERATURE, EOS_PRESSURE, EOS_COHESIVE, EOS_ENERGY } eos_call;
+static const char *const eos_call_names[] = {"temperature", "pressure", "cohesive", "energy"};
+
+/* One EOS array function on owned particles i0 .. i0 + n - 1. */
+static int eos_chunk(const sph_sim *sim, eos_call what, size_t i0, size_t n)
 {
-    return sim_fail(sim, SPH_ERR_CALLBACK,
-                    "EOS '%s': %s function failed at step %ld (time %g)", sim->eos->name, what,
-                    sim->step, sim->time);
+    const sph_eos_type *eos = sim->eos;
+    const double *par = sim->eos_params;
+    const particle_arrays *pa = &sim->pa;
+    const double *rho_T = temperature_density_array(sim) + i0;
+    switch (what) {
+    case EOS_TEMPERATURE:
+        return eos->temperature(eos, par, n, rho_T, pa->e + i0, pa->T + i0);
+    case EOS_PRESSURE:
+        return eos->pressure(eos, par, n, pa->rho + i0, pa->T + i0, pa->p + i0, pa->cs + i0);
+    case EOS_COHESIVE:
+        return eos->cohesive(eos, par, n, pa->rhoH + i0, pa->pc + i0);
+    case EOS_ENERGY:
+        return eos->energy(eos, par, n, rho_T, pa->T + i0, pa->e + i0);
+    }
+    return 1;
+}
+
+/* One EOS array function on every owned particle: a built-in table in one
+ * contiguous chunk per thread (each particle's result is the same whatever
+ * the chunking), a user table in one call. */
+static int eos_call_owned(sph_sim *sim, eos_call what)
+{
+    const size_t n = sim->n_owned;
+    const int nt = eos_is_builtin(sim->eos) ? loop_threads(sim, n) : 1;
+    int failed = 0;
+    if (nt <= 1) {
+        failed = eos_chunk(sim, what, 0, n) != 0;
+    } else {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(| : failed)
+        for (int t = 0; t < nt; t++) {
+            size_t i0 = n * (size_t)t / (size_t)nt, i1 = n * (size_t)(t + 1) / (size_t)nt;
+            failed |= eos_chunk(sim, what, i0, i1 - i0) != 0;
+        }
+#endif
+    }
+    if (failed)
+        return sim_fail(sim, SPH_ERR_CALLBACK, "EOS '%s': %s function failed at step %ld (time %g)",
+                        sim->eos->name, eos_call_names[what], sim->step, sim->time);
+    return SPH_OK;
 }
 
 int eos_update(sph_sim *sim)
 {
-    const sph_eos_type *eos = sim->eos;
     particle_arrays *pa = &sim->pa;
-    size_t n = sim->n_owned;
-    if (eos->temperature(eos, sim->eos_params, n, temperature_density_array(sim), pa->e, pa->T))
-        return callback_failed(sim, "temperature");
+    const size_t n = sim->n_owned;
+    int rc = eos_call_owned(sim, EOS_TEMPERATURE);
+    if (rc)
+        return rc;
     /* a temperature driven to <= 0 (or NaN) is a blow-up, reported as one
      * (SPH_ERR_UNSTABLE naming step, particle and quantity) before the
      * pressure function fails on it as a bad input */
+    int bad = 0;
+    PARALLEL_FOR_REDUCE(sim, n, reduction(| : bad))
     for (size_t i = 0; i < n; i++)
-        if (!(pa->T[i] > 0.0 && pa->T[i] < HUGE_VAL))
-            return state_check(sim, 1);
-    if (eos->pressure(eos, sim->eos_params, n, pa->rho, pa->T, pa->p, pa->cs))
-        return callback_failed(sim, "pressure");
-    if (eos->cohesive) {
-        if (eos->cohesive(eos, sim->eos_params, n, pa->rhoH, pa->pc))
-            return callback_failed(sim, "cohesive");
-    } else {
-        memset(pa->pc, 0, n * sizeof *pa->pc);
-    }
+        bad |= !(pa->T[i] > 0.0 && pa->T[i] < HUGE_VAL);
+    if (bad)
+        return state_check(sim, 1);
+    if ((rc = eos_call_owned(sim, EOS_PRESSURE)))
+        return rc;
+    if (sim->eos->cohesive)
+        return eos_call_owned(sim, EOS_COHESIVE);
+    memset(pa->pc, 0, n * sizeof *pa->pc);
     return SPH_OK;
 }
 
 int eos_energy_from_temperature(sph_sim *sim)
 {
-    const sph_eos_type *eos = sim->eos;
-    if (eos->energy(eos, sim->eos_params, sim->n_owned, temperature_density_array(sim),
-                    sim->pa.T, sim->pa.e))
-        return callback_failed(sim, "energy");
-    return SPH_OK;
+    return eos_call_owned(sim, EOS_ENERGY);
 }

@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include "parallel.h"
 #include "sim.h"
 
 double timestep_compute(const sph_sim *sim)
@@ -18,7 +19,9 @@ double timestep_compute(const sph_sim *sim)
     const particle_arrays *pa = &sim->pa;
     const sim_params *p = &sim->par;
     double h = p->h, cmax = 0.0, amax2 = 0.0, rho_min = HUGE_VAL;
-    for (size_t i = 0; i < sim->n_owned; i++) {
+    const size_t n = sim->n_owned;
+    PARALLEL_FOR_REDUCE(sim, n, reduction(max : cmax, amax2) reduction(min : rho_min))
+    for (size_t i = 0; i < n; i++) {
         double u2 = 0.0, a2 = 0.0;
         for (int d = 0; d < sim->dim; d++) {
             u2 += pa->v[d][i] * pa->v[d][i];
@@ -47,7 +50,23 @@ static int unstable(sph_sim *sim, size_t i, const char *what, double value, cons
                     sim->backup.step);
 }
 
-int state_check(sph_sim *sim, int check_T)
+/* Whether owned particle i fails a check of state_check (the fast scan). */
+static int particle_bad(const sph_sim *sim, size_t i, int check_T)
+{
+    const particle_arrays *pa = &sim->pa;
+    int bad = 0;
+    for (int d = 0; d < sim->dim; d++)
+        bad |= !isfinite(pa->x[d][i]) | !isfinite(pa->v[d][i]);
+    bad |= !isfinite(pa->e[i]) | !(pa->rho[i] > 0) | !isfinite(pa->rho[i]) |
+           (pa->rho[i] >= sim->max_density);
+    if (check_T)
+        bad |= !(pa->T[i] > 0) | !isfinite(pa->T[i]);
+    return bad;
+}
+
+/* The report for the first failing particle in index order (so the message
+ * does not depend on the thread count). */
+static int state_report(sph_sim *sim, int check_T)
 {
     const particle_arrays *pa = &sim->pa;
     for (size_t i = 0; i < sim->n_owned; i++) {
@@ -70,6 +89,16 @@ int state_check(sph_sim *sim, int check_T)
             return unstable(sim, i, "temperature", pa->T[i], "is not positive and finite");
     }
     return SPH_OK;
+}
+
+int state_check(sph_sim *sim, int check_T)
+{
+    const size_t n = sim->n_owned;
+    int bad = 0;
+    PARALLEL_FOR_REDUCE(sim, n, reduction(| : bad))
+    for (size_t i = 0; i < n; i++)
+        bad |= particle_bad(sim, i, check_T);
+    return bad ? state_report(sim, check_T) : SPH_OK;
 }
 
 /* Rates at the current (predicted) state, with the blow-up checks first so
@@ -95,12 +124,12 @@ static int leapfrog_step(sph_sim *sim, double dt)
     /* drift with the half-kicked velocity (plus the XSPH correction, zero
      * when off); rates at x^{n+1} see v, e, rho predicted to the full step
      * with the old rates */
-    for (int d = 0; d < dim; d++)
-        for (size_t i = 0; i < n; i++) {
+    PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
+        for (int d = 0; d < dim; d++) {
             pa->x[d][i] = b->x[d][i] + dt * (b->v[d][i] + half * b->a[d][i] + b->xs[d][i]);
             pa->v[d][i] = b->v[d][i] + dt * b->a[d][i];
         }
-    for (size_t i = 0; i < n; i++) {
         pa->e[i] = b->e[i] + dt * b->de[i];
         if (cont)
             pa->rho[i] = b->rho[i] + dt * b->drho[i];
@@ -109,10 +138,10 @@ static int leapfrog_step(sph_sim *sim, double dt)
     if (rc)
         return rc;
     /* second kick: the average of old and new rates */
-    for (int d = 0; d < dim; d++)
-        for (size_t i = 0; i < n; i++)
-            pa->v[d][i] = b->v[d][i] + half * (b->a[d][i] + pa->a[d][i]);
+    PARALLEL_FOR(sim, n)
     for (size_t i = 0; i < n; i++) {
+        for (int d = 0; d < dim; d++)
+            pa->v[d][i] = b->v[d][i] + half * (b->a[d][i] + pa->a[d][i]);
         pa->e[i] = b->e[i] + half * (b->de[i] + pa->de[i]);
         if (cont)
             pa->rho[i] = b->rho[i] + half * (b->drho[i] + pa->drho[i]);
@@ -128,13 +157,14 @@ static void advance_from_start(sph_sim *sim, double dt)
     const int cont = sim->opt.density == DENSITY_CONTINUITY;
     /* x uses v (the rate of x) at the evaluation point, which the caller
      * left in pa->v: copy it before overwriting */
-    for (int d = 0; d < sim->dim; d++)
-        for (size_t i = 0; i < n; i++) {
+    const int dim = sim->dim;
+    PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
+        for (int d = 0; d < dim; d++) {
             double vmid = pa->v[d][i] + pa->xs[d][i];
             pa->x[d][i] = b->x[d][i] + dt * vmid;
             pa->v[d][i] = b->v[d][i] + dt * pa->a[d][i];
         }
-    for (size_t i = 0; i < n; i++) {
         pa->e[i] = b->e[i] + dt * pa->de[i];
         if (cont)
             pa->rho[i] = b->rho[i] + dt * pa->drho[i];
@@ -150,12 +180,13 @@ static int midpoint_step(sph_sim *sim, double dt)
     const size_t n = sim->n_owned;
     const int cont = sim->opt.density == DENSITY_CONTINUITY;
     const double half = 0.5 * dt;
-    for (int d = 0; d < sim->dim; d++)
-        for (size_t i = 0; i < n; i++) {
+    const int dim = sim->dim;
+    PARALLEL_FOR(sim, n)
+    for (size_t i = 0; i < n; i++) {
+        for (int d = 0; d < dim; d++) {
             pa->x[d][i] = b->x[d][i] + half * (b->v[d][i] + b->xs[d][i]);
             pa->v[d][i] = b->v[d][i] + half * b->a[d][i];
         }
-    for (size_t i = 0; i < n; i++) {
         pa->e[i] = b->e[i] + half * b->de[i];
         if (cont)
             pa->rho[i] = b->rho[i] + half * b->drho[i];
@@ -189,6 +220,7 @@ int thermostat_apply(sph_sim *sim)
         double lambda = p->thermostat_T / mean;
         if (p->thermostat_tau > 0)
             lambda = 1.0 + (lambda - 1.0) * fmin(1.0, (double)every * sim->dt / p->thermostat_tau);
+        PARALLEL_FOR(sim, n)
         for (size_t i = 0; i < n; i++)
             pa->T[i] *= lambda;
     }

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "parallel.h"
 #include "sim.h"
 
 /* Every double array of particle_arrays, for growth and freeing. */
@@ -143,11 +144,12 @@ int backup_save(sph_sim *sim)
     if (rc)
         return rc;
     double **dst[24];
-    double *src[24];
+    double *src[24], *to[24];
     int na = backup_arrays(&sim->backup, dst);
     state_arrays(&sim->pa, src);
     for (int k = 0; k < na; k++)
-        memcpy(*dst[k], src[k], n * sizeof(double));
+        to[k] = *dst[k];
+    parallel_copy(sim, to, src, na, n);
     memcpy(sim->backup.id, sim->pa.id, n * sizeof(int64_t));
     sim->backup.time = sim->time;
     sim->backup.dt = sim->dt;
@@ -159,11 +161,12 @@ void backup_restore(sph_sim *sim)
 {
     size_t n = sim->n_owned;
     double **src[24];
-    double *dst[24];
+    double *dst[24], *from[24];
     int na = backup_arrays(&sim->backup, src);
     state_arrays(&sim->pa, dst);
     for (int k = 0; k < na; k++)
-        memcpy(dst[k], *src[k], n * sizeof(double));
+        from[k] = *src[k];
+    parallel_copy(sim, dst, from, na, n);
     memcpy(sim->pa.id, sim->backup.id, n * sizeof(int64_t));
     sim->time = sim->backup.time;
     sim->dt = sim->backup.dt;

@@ -16,6 +16,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "parallel.h"
 #include "sim.h"
 #ifdef _OPENMP
 #include <omp.h>
@@ -201,6 +202,7 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
         c->normalized = 0;
     }
     double w0h = kernel_sampled_w(&sim->wh, 0.0), w0H = kernel_sampled_w(&sim->wH, 0.0);
+    PARALLEL_FOR(sim, no)
     for (size_t i = 0; i < no; i++) {
         pa->rhoH[i] = c->cohesive ? pa->m[i] * w0H : 0.0;
         pa->nnb[i] = 0.0;
@@ -212,6 +214,7 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
     }
     run_pass(sim, c, PASS_DENSITY);
     if (c->summation) {
+        PARALLEL_FOR(sim, no)
         for (size_t i = 0; i < no; i++) {
             pa->rho[i] = c->normalized ? pa->drho[i] / pa->wsum[i] : pa->drho[i];
             pa->drho[i] = 0.0;
@@ -281,7 +284,9 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
     particle_arrays *pa = &sim->pa;
     const int dim = sim->dim;
     const double eta = sim->par.eta, zeta = sim->par.zeta;
-    for (size_t i = 0; i < sim->n_owned; i++) {
+    const size_t no = sim->n_owned;
+    PARALLEL_FOR(sim, no)
+    for (size_t i = 0; i < no; i++) {
         double G[9], tr = 0.0;
         for (int k = 0; k < dim * dim; k++)
             G[k] = pa->S[k][i];
@@ -649,14 +654,17 @@ int rates_compute(sph_sim *sim)
         return rc;
     halos_copy(sim, pa->T);
 
+    double *zero[16];
+    int nz = 0;
     for (int k = 0; k < dim * dim; k++)
-        memset(pa->S[k], 0, no * sizeof(double));
+        zero[nz++] = pa->S[k];
     for (int d = 0; d < dim; d++) {
-        memset(pa->q[d], 0, no * sizeof(double));
-        memset(pa->xs[d], 0, no * sizeof(double));
+        zero[nz++] = pa->q[d];
+        zero[nz++] = pa->xs[d];
     }
     if (c.continuity)
-        memset(pa->drho, 0, no * sizeof(double));
+        zero[nz++] = pa->drho;
+    parallel_zero(sim, zero, nz, no);
     run_pass(sim, &c, PASS_GRADIENT);
     finish_stress(sim, &c);
     for (int k = 0; k < dim * dim; k++)
@@ -673,9 +681,11 @@ int rates_compute(sph_sim *sim)
     if (c.ac_alpha > 0)
         halos_copy(sim, pa->p);
 
+    nz = 0;
     for (int d = 0; d < dim; d++)
-        memset(pa->a[d], 0, no * sizeof(double));
-    memset(pa->de, 0, no * sizeof(double));
+        zero[nz++] = pa->a[d];
+    zero[nz++] = pa->de;
+    parallel_zero(sim, zero, nz, no);
     run_pass(sim, &c, PASS_FORCE);
     for (int d = 0; d < dim; d++)
         if (sim->par.g[d] != 0.0)

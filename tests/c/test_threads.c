@@ -4,6 +4,9 @@
  * per-thread sums are reduced in a fixed order, but the order of additions
  * differs between counts).  Two simulations stepped in two threads at once
  * equal the same two run one after the other (one sim per thread is safe).
+ * A 10^4-particle block with the thermostat and the adaptive step also
+ * splits the per-particle loops (integration, EOS, checks, backups: above
+ * 4096 particles per thread), which must not change that.
  */
 #include <math.h>
 #include <pthread.h>
@@ -53,8 +56,62 @@ static void *stepper(void *arg)
     return rc == SPH_OK ? sim : NULL;
 }
 
+/* The big block: 100 x 100, thermostat, adaptive dt, the midpoint or the
+ * leapfrog integrator; positions and temperatures after `steps` steps. */
+enum { BS = 100, BN = BS * BS };
+
+static void run_big(int threads, const char *integrator, double *x, double *T)
+{
+    static double pos[2 * BN], m[BN], T0[BN];
+    for (int i = 0; i < BN; i++) {
+        pos[2 * i] = 0.9 * (i % BS);
+        pos[2 * i + 1] = 0.9 * (i / BS);
+        m[i] = 1.0;
+        T0[i] = 0.25 + 0.01 * (i % 7);
+    }
+    sph_sim *sim;
+    CHECK_OK(sph_sim_create(2, &sim));
+    CHECK_OK(sph_set_param(sim, "h", 1.0));
+    CHECK_OK(sph_set_param(sim, "eta", 1.0));
+    CHECK_OK(sph_set_param(sim, "kappa", 5.0));
+    CHECK_OK(sph_set_param(sim, "dt", 0.0));
+    CHECK_OK(sph_set_option(sim, "thermostat", "scaling"));
+    CHECK_OK(sph_set_param(sim, "thermostat_T", 0.3));
+    CHECK_OK(sph_set_param(sim, "thermostat_tau", 0.05));
+    CHECK_OK(sph_set_option(sim, "integrator", integrator));
+    CHECK_OK(sph_set_param(sim, "threads", threads));
+    CHECK_OK(sph_add_particles(sim, BN, pos, NULL, m, T0));
+    CHECK_OK(sph_init(sim));
+    CHECK_OK(sph_step(sim, 8));
+    CHECK_OK(sph_get_field(sim, "position", x, 2 * BN));
+    CHECK_OK(sph_get_field(sim, "temperature", T, BN));
+    sph_sim_destroy(&sim);
+}
+
+static void check_big(const char *integrator)
+{
+    static double x1[2 * BN], x2[2 * BN], x2b[2 * BN], T1[BN], T2[BN], T2b[BN];
+    run_big(1, integrator, x1, T1);
+    run_big(2, integrator, x2, T2);
+    run_big(2, integrator, x2b, T2b);
+    CHECK(memcmp(x2, x2b, sizeof x2) == 0);
+    CHECK(memcmp(T2, T2b, sizeof T2) == 0);
+    double dx = 0, dT = 0;
+    for (int k = 0; k < 2 * BN; k++)
+        dx = fmax(dx, fabs(x1[k] - x2[k]));
+    for (int k = 0; k < BN; k++)
+        dT = fmax(dT, fabs(T1[k] - T2[k]));
+    printf("%s, %d particles: max |x(1) - x(2 threads)| = %.3e, |T(1) - T(2)| = %.3e\n",
+           integrator, BN, dx, dT);
+    CHECK(dx < 1e-9);
+    CHECK(dT < 1e-9);
+}
+
 int main(void)
 {
+    check_big("leapfrog");
+    check_big("midpoint");
+
     static double x1[2 * N], x2a[2 * N], x2b[2 * N], x3[2 * N];
     run_positions(1, x1);
     run_positions(2, x2a);

@@ -113,6 +113,14 @@ int eos_table_check(const sph_eos_type *e, char *err, size_t errlen)
     return eos_params_check(e, err, errlen);
 }
 
+int eos_is_builtin(const sph_eos_type *e)
+{
+    for (size_t i = 0; i < sph_builtin_eos_count; i++)
+        if (sph_builtin_eoss[i] == e)
+            return 1;
+    return 0;
+}
+
 /* Lookup by name among built-ins and user tables; the caller holds
  * eos_lock. */
 static const sph_eos_type *eos_find_locked(const char *name)
