@@ -54,7 +54,8 @@ typedef struct pass_ctx {
     double min_r2;
     size_t min_i, min_j;
     int nt;                       /* threads of this evaluation            */
-    pair_list *list;              /* this thread's interacting pairs       */
+    pair_list *list;              /* this thread's near pairs (r < r_h)    */
+    pair_list *far;               /* its pairs with r_h <= r < r_H         */
     int list_failed;              /* out of memory growing the list        */
 } pass_ctx;
 
@@ -120,6 +121,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->min_i = c->min_j = 0;
     c->nt = pass_threads(sim);
     c->list = &sim->pairs[0];
+    c->far = &sim->pairs_far[0];
 }
 
 PAIR_INLINE double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3], const int dim)
@@ -134,9 +136,8 @@ PAIR_INLINE double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3], 
 
 /* ---- pass 1: densities --------------------------------------------------- */
 
-PAIR_INLINE void pair_list_push(pass_ctx *c, size_t i, size_t j)
+PAIR_INLINE void pair_list_push(pass_ctx *c, pair_list *l, size_t i, size_t j)
 {
-    pair_list *l = c->list;
     if (l->n == l->cap) {
         size_t cap = l->cap ? 2 * l->cap : 4096;
         uint32_t *ij = realloc(l->ij, 2 * cap * sizeof *ij);
@@ -163,7 +164,7 @@ PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, const int dim)
         c->min_i = i;
         c->min_j = j;
     }
-    pair_list_push(c, i, j);
+    pair_list_push(c, r2 < c->r2h ? c->list : c->far, i, j);
     particle_arrays *pa = c->pa;
     const int ai = i < c->no, aj = j < c->no;
     double r = sqrt(r2);
@@ -231,11 +232,12 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
 
 /* ---- pass 2: velocity gradient, continuity, two-step heat flux ---------- */
 
+/* Pairs of the near list only (r < r_h). */
 PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
 {
     double dx[3];
     double r2 = pair_r2(c, i, j, dx, dim);
-    if (r2 >= c->r2h || r2 == 0.0)
+    if (r2 == 0.0)
         return;
     particle_arrays *pa = c->pa;
     const int ai = i < c->no, aj = j < c->no;
@@ -312,11 +314,13 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
 
 /* ---- pass 3: momentum and energy ----------------------------------------- */
 
-PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim)
+/* near: the pair is from the near list (r < r_h), else from the far list
+ * (r_h <= r < r_H: cohesion only); a compile-time constant. */
+PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim, const int near)
 {
     double dx[3];
     double r2 = pair_r2(c, i, j, dx, dim);
-    if (r2 >= c->r2max || r2 == 0.0)
+    if (r2 == 0.0)
         return;
     particle_arrays *pa = c->pa;
     const int ai = i < c->no, aj = j < c->no;
@@ -327,7 +331,7 @@ PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim)
     /* per unit partner mass: acc; the work terms of de are symmetric in a and
      * b (de_b gets the same sign), the heat terms antisymmetric */
     double acc[3] = {0, 0, 0}, work = 0.0, heat = 0.0;
-    if (r2 < c->r2h) {
+    if (near) {
         double w, dw;
         kernel_sampled_eval(c->wh, r, &w, &dw);
         double f = dw / r, g[3], Tg[3];
@@ -448,9 +452,12 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
 #define gradient_pair_1(c, i, j) gradient_pair(c, i, j, 1)
 #define gradient_pair_2(c, i, j) gradient_pair(c, i, j, 2)
 #define gradient_pair_3(c, i, j) gradient_pair(c, i, j, 3)
-#define force_pair_1(c, i, j) force_pair(c, i, j, 1)
-#define force_pair_2(c, i, j) force_pair(c, i, j, 2)
-#define force_pair_3(c, i, j) force_pair(c, i, j, 3)
+#define force_pair_1(c, i, j) force_pair(c, i, j, 1, 1)
+#define force_pair_2(c, i, j) force_pair(c, i, j, 2, 1)
+#define force_pair_3(c, i, j) force_pair(c, i, j, 3, 1)
+#define force_far_pair_1(c, i, j) force_pair(c, i, j, 1, 0)
+#define force_far_pair_2(c, i, j) force_pair(c, i, j, 2, 0)
+#define force_far_pair_3(c, i, j) force_pair(c, i, j, 3, 0)
 
 #define DEFINE_CELL_RANGE_PASS(NAME, PAIR)                                       \
     static void NAME(const neighbour_grid *g, pass_ctx *c, size_t c0, size_t c1) \
@@ -461,18 +468,12 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
 DEFINE_CELL_RANGE_PASS(density_cells_1, density_pair_1)
 DEFINE_CELL_RANGE_PASS(density_cells_2, density_pair_2)
 DEFINE_CELL_RANGE_PASS(density_cells_3, density_pair_3)
-DEFINE_CELL_RANGE_PASS(gradient_cells_1, gradient_pair_1)
-DEFINE_CELL_RANGE_PASS(gradient_cells_2, gradient_pair_2)
-DEFINE_CELL_RANGE_PASS(gradient_cells_3, gradient_pair_3)
-DEFINE_CELL_RANGE_PASS(force_cells_1, force_pair_1)
-DEFINE_CELL_RANGE_PASS(force_cells_2, force_pair_2)
-DEFINE_CELL_RANGE_PASS(force_cells_3, force_pair_3)
 
 #define DEFINE_LIST_PASS(NAME, PAIR)                                             \
-    static void NAME(pass_ctx *c)                                                \
+    static void NAME(pass_ctx *c, const pair_list *l)                            \
     {                                                                            \
-        const uint32_t *ij = c->list->ij;                                        \
-        for (size_t k = 0, n = c->list->n; k < n; k++)                           \
+        const uint32_t *ij = l->ij;                                              \
+        for (size_t k = 0, n = l->n; k < n; k++)                                 \
             PAIR(c, ij[2 * k], ij[2 * k + 1]);                                   \
     }
 DEFINE_LIST_PASS(gradient_list_1, gradient_pair_1)
@@ -481,31 +482,34 @@ DEFINE_LIST_PASS(gradient_list_3, gradient_pair_3)
 DEFINE_LIST_PASS(force_list_1, force_pair_1)
 DEFINE_LIST_PASS(force_list_2, force_pair_2)
 DEFINE_LIST_PASS(force_list_3, force_pair_3)
+DEFINE_LIST_PASS(force_far_list_1, force_far_pair_1)
+DEFINE_LIST_PASS(force_far_list_2, force_far_pair_2)
+DEFINE_LIST_PASS(force_far_list_3, force_far_pair_3)
 
-typedef void (*list_pass)(pass_ctx *);
-static const list_pass list_passes[2][3] = {
-    {gradient_list_1, gradient_list_2, gradient_list_3},
-    {force_list_1, force_list_2, force_list_3},
-};
-
+typedef void (*list_pass)(pass_ctx *, const pair_list *);
 typedef void (*cell_range_pass)(const neighbour_grid *, pass_ctx *, size_t, size_t);
-/* one call per pass and thread, not per pair */
-static const cell_range_pass cell_passes[3][3] = {
-    {density_cells_1, density_cells_2, density_cells_3},
-    {gradient_cells_1, gradient_cells_2, gradient_cells_3},
-    {force_cells_1, force_cells_2, force_cells_3},
-};
+static const cell_range_pass density_passes[3] = {density_cells_1, density_cells_2,
+                                                  density_cells_3};
+static const list_pass gradient_passes[3] = {gradient_list_1, gradient_list_2, gradient_list_3};
+static const list_pass force_passes[3] = {force_list_1, force_list_2, force_list_3};
+static const list_pass force_far_passes[3] = {force_far_list_1, force_far_list_2,
+                                              force_far_list_3};
 
 /* The density pass walks cells c0..c1 and records the interacting pairs;
  * the later passes walk that record (the same pairs in the same order). */
 static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, size_t c0,
                         size_t c1)
 {
+    const int d = c->dim - 1;
     if (kind == PASS_DENSITY) {
         c->list->n = 0;
-        cell_passes[kind][c->dim - 1](g, c, c0, c1);
+        c->far->n = 0;
+        density_passes[d](g, c, c0, c1);
+    } else if (kind == PASS_GRADIENT) {
+        gradient_passes[d](c, c->list);          /* the far pairs have no gradient */
     } else {
-        list_passes[kind - 1][c->dim - 1](c);
+        force_passes[d](c, c->list);
+        force_far_passes[d](c, c->far);
     }
 }
 
@@ -526,6 +530,7 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
     const int nt = c->nt;
     if (nt <= 1) {
         c->list = &sim->pairs[0];
+        c->far = &sim->pairs_far[0];
         serial_pass(g, c, kind, 0, g->ncells);
         return;
     }
@@ -540,6 +545,7 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
         int t = omp_get_thread_num();
         pass_ctx lc = *c;
         lc.list = &sim->pairs[t];
+        lc.far = &sim->pairs_far[t];
         if (t > 0) {
             double **mine[24];
             pass_fields(&lc, kind, &lc.o, mine);
@@ -552,7 +558,7 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
         size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
         size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
         if (kind == PASS_DENSITY)
-            lc.list->n = 0;
+            lc.list->n = lc.far->n = 0;
         if (c0 < c1)
             serial_pass(g, &lc, kind, c0, c1);
         min_r2[t] = lc.min_r2;

@@ -51,8 +51,10 @@ SPH_API void sph_sim_destroy(sph_sim **simp)
     backup_free(&sim->backup);
     grid_free(&sim->grid);
     thread_buffers_free(sim);
-    for (int t = 0; t < SPH_MAX_THREADS; t++)
+    for (int t = 0; t < SPH_MAX_THREADS; t++) {
         free(sim->pairs[t].ij);
+        free(sim->pairs_far[t].ij);
+    }
     kernel_sampled_free(&sim->wh);
     kernel_sampled_free(&sim->wH);
     free(sim->halo_src);

@@ -72,9 +72,12 @@ typedef struct particle_arrays {
     int64_t *id;                 /* order of addition                      */
 } particle_arrays;
 
-/* Interacting pairs (closer than the longest interaction radius) found by
- * the density pass of one thread, as index pairs in cell-loop order; the
- * gradient and force passes walk this list instead of the cells. */
+/* Interacting pairs found by the density pass of one thread, as index
+ * pairs in cell-loop order; the gradient and force passes walk these lists
+ * instead of the cells.  Two lists per thread: pairs within the short
+ * support (kernel support x h: every pass works on them) and pairs beyond
+ * it but within the long one (only the cohesive force), so the gradient
+ * pass never reads the far pairs and no pass branches on the distance. */
 typedef struct pair_list {
     uint32_t *ij;                /* i0, j0, i1, j1, ...                    */
     size_t n, cap;               /* pairs held, capacity in pairs          */
@@ -124,7 +127,8 @@ struct sph_sim {
     double *thread_buf[SPH_MAX_THREADS];
     int thread_buf_count;
     size_t thread_buf_len;
-    pair_list pairs[SPH_MAX_THREADS]; /* one per thread of the last passes */
+    pair_list pairs[SPH_MAX_THREADS];     /* near pairs, one list per thread */
+    pair_list pairs_far[SPH_MAX_THREADS]; /* long-support-only pairs         */
 
     char errmsg[SPH_ERRMSG_LEN];
 };
