@@ -16,6 +16,8 @@
 void grid_free(neighbour_grid *g)
 {
     free(g->order);
+    for (int d = 0; d < 3; d++)
+        free(g->sx[d]);
     free(g->key);
     free(g->tmp_key);
     free(g->tmp_idx);
@@ -39,7 +41,13 @@ static int grow_particles(neighbour_grid *g, size_t n)
     if (tk) g->tmp_key = tk;
     size_t *ti = realloc(g->tmp_idx, cap * sizeof *ti);
     if (ti) g->tmp_idx = ti;
-    if (!o || !k || !tk || !ti)
+    int sx_ok = 1;
+    for (int d = 0; d < g->dim; d++) {
+        double *sx = realloc(g->sx[d], cap * sizeof *sx);
+        if (sx) g->sx[d] = sx;
+        sx_ok &= sx != NULL;
+    }
+    if (!o || !k || !tk || !ti || !sx_ok)
         return SPH_ERR_NOMEM;
     g->cap = cap;
     return SPH_OK;
@@ -221,6 +229,9 @@ int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
             max_key = key;
     }
     radix_sort(g, n, max_key);
+    for (int d = 0; d < dim; d++)
+        for (size_t k = 0; k < n; k++)
+            g->sx[d][k] = x[d][g->order[k]];
 
     size_t ncells = 1;
     for (size_t k = 1; k < n; k++)

@@ -25,6 +25,9 @@ typedef struct neighbour_grid {
     size_t cap;              /* particle capacity of the arrays below     */
     size_t n;                /* particles in the grid                     */
     size_t *order;           /* particle indices sorted by cell           */
+    double *sx[3];           /* sx[d][k] = x[d][order[k]]: positions in
+                                cell order, so the candidate scan of the
+                                density pass reads contiguous memory      */
     uint64_t *key;           /* cell key of order[k]                      */
     size_t ncells;           /* occupied cells                            */
     size_t cells_cap;

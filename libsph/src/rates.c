@@ -46,6 +46,13 @@ typedef struct pass_ctx {
     double r2h, r2H, r2max;
     particle_arrays *pa;
     int cohesive, summation, normalized, continuity, two_step, single_step;
+    /* eta = zeta = 0: the stress is -p I, one scalar -p/rho^2 per particle
+     * (in S[0]) instead of a tensor, and the velocity gradient is not needed */
+    int isotropic;
+    /* no pass needs the velocity gradient (isotropic, no two-step heat flux,
+     * no XSPH): the continuity sum moves into the density pass and the
+     * gradient pass is skipped - two pair passes instead of three */
+    int fused_continuity;
     double kappa, heat_eps_h2;
     double as_eps, as_n, as_inv_wdx;
     double av_alpha, av_beta, h; int av;
@@ -108,6 +115,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->two_step = sim->opt.heat_flux == HEAT_TWO_STEP && c->kappa > 0;
     c->single_step = sim->opt.heat_flux == HEAT_SINGLE_STEP && c->kappa > 0;
     c->heat_eps_h2 = sim->par.heat_eps * sim->par.h * sim->par.h;
+    c->isotropic = sim->par.eta == 0.0 && sim->par.zeta == 0.0;
     c->as_eps = sim->par.artificial_stress;
     c->as_n = sim->par.artificial_stress_n;
     c->as_inv_wdx = sim->as_wdx > 0 ? 1.0 / sim->as_wdx : 0.0;
@@ -116,6 +124,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->av = c->av_alpha > 0 || c->av_beta > 0;
     c->ac_alpha = sim->par.ac_alpha;
     c->xsph = sim->par.xsph;
+    c->fused_continuity = c->continuity && c->isotropic && !c->two_step && !(c->xsph > 0);
     c->h = sim->par.h;
     c->min_r2 = HUGE_VAL;
     c->min_i = c->min_j = 0;
@@ -153,12 +162,10 @@ PAIR_INLINE void pair_list_push(pass_ctx *c, pair_list *l, size_t i, size_t j)
     l->n++;
 }
 
-PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, const int dim)
+/* A pair closer than the longest interaction radius, at squared distance
+ * r2: record it and add its density terms. */
+PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, const int dim)
 {
-    double dx[3];
-    double r2 = pair_r2(c, i, j, dx, dim);
-    if (r2 >= c->r2max)
-        return;
     if (r2 < c->min_r2) {
         c->min_r2 = r2;
         c->min_i = i;
@@ -176,6 +183,18 @@ PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, const int dim)
     if (r2 < c->r2h) {
         if (ai) c->o.nnb[i] += 1.0;
         if (aj) c->o.nnb[j] += 1.0;
+        if (c->fused_continuity && r2 > 0.0) {
+            /* gradient_pair's continuity term, the same operations in the
+             * same pair order: bit for bit the three-pass result */
+            double dx[3], w, dw, udotg = 0.0;
+            pair_r2(c, i, j, dx, dim);
+            kernel_sampled_eval(c->wh, r, &w, &dw);
+            double f = dw / r;
+            for (int d = 0; d < dim; d++)
+                udotg += (pa->v[d][i] - pa->v[d][j]) * (f * dx[d]);
+            if (ai) c->o.drho[i] += pa->m[j] * udotg;
+            if (aj) c->o.drho[j] += pa->m[i] * udotg;
+        }
         if (c->summation) {
             double w = kernel_sampled_w(c->wh, r);
             /* numerator in drho (unused by summation), denominator in wsum */
@@ -197,10 +216,11 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
 {
     particle_arrays *pa = &sim->pa;
     size_t no = sim->n_owned;
-    int saved_sum = c->summation, saved_norm = c->normalized;
+    int saved_sum = c->summation, saved_norm = c->normalized, saved_fused = c->fused_continuity;
     if (force_summation) {
         c->summation = 1;
         c->normalized = 0;
+        c->fused_continuity = 0; /* drho holds the summation's numerator */
     }
     double w0h = kernel_sampled_w(&sim->wh, 0.0), w0H = kernel_sampled_w(&sim->wH, 0.0);
     PARALLEL_FOR(sim, no)
@@ -211,6 +231,8 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
             pa->drho[i] = pa->m[i] * w0h;
             if (c->normalized)
                 pa->wsum[i] = pa->m[i] / pa->rho[i] * w0h;
+        } else if (c->fused_continuity) {
+            pa->drho[i] = 0.0;
         }
     }
     run_pass(sim, c, PASS_DENSITY);
@@ -228,6 +250,7 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
     }
     c->summation = saved_sum;
     c->normalized = saved_norm;
+    c->fused_continuity = saved_fused;
 }
 
 /* ---- pass 2: velocity gradient, continuity, two-step heat flux ---------- */
@@ -255,12 +278,13 @@ PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
     }
     /* (grad u)_a^{kl} += (m_b/rho_b) (u_b - u_a)^k g_l, the same form for b */
     double vi = pa->m[j] / pa->rho[j], vj = pa->m[i] / pa->rho[i];
-    for (int k = 0; k < dim; k++)
-        for (int l = 0; l < dim; l++) {
-            double t = -du[k] * g[l];
-            if (ai) c->o.S[k * dim + l][i] += vi * t;
-            if (aj) c->o.S[k * dim + l][j] += vj * t;
-        }
+    if (!c->isotropic)
+        for (int k = 0; k < dim; k++)
+            for (int l = 0; l < dim; l++) {
+                double t = -du[k] * g[l];
+                if (ai) c->o.S[k * dim + l][i] += vi * t;
+                if (aj) c->o.S[k * dim + l][j] += vj * t;
+            }
     if (c->xsph > 0) {
         /* XSPH (Monaghan 1989): drift correction eps m_b/rhobar (u_b - u_a) W */
         double s = c->xsph * w / (0.5 * (pa->rho[i] + pa->rho[j]));
@@ -287,6 +311,22 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
     const int dim = sim->dim;
     const double eta = sim->par.eta, zeta = sim->par.zeta;
     const size_t no = sim->n_owned;
+    if (c->isotropic) {
+        /* S = -p I / rho^2: the tensor form's diagonal, computed the same way */
+        PARALLEL_FOR(sim, no)
+        for (size_t i = 0; i < no; i++) {
+            double inv_r2 = 1.0 / (pa->rho[i] * pa->rho[i]);
+            pa->S[0][i] = -pa->p[i] * inv_r2;
+            if (c->two_step)
+                for (int d = 0; d < dim; d++)
+                    pa->q[d][i] *= inv_r2;
+            if (c->as_eps > 0) {
+                double ptot = pa->p[i] + pa->pc[i];
+                pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
+            }
+        }
+        return;
+    }
     PARALLEL_FOR(sim, no)
     for (size_t i = 0; i < no; i++) {
         double G[9], tr = 0.0;
@@ -337,11 +377,17 @@ PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim, cons
         double f = dw / r, g[3], Tg[3];
         for (int d = 0; d < dim; d++)
             g[d] = f * dx[d];
-        for (int k = 0; k < dim; k++) {
-            double s = 0.0;
-            for (int l = 0; l < dim; l++)
-                s += (pa->S[k * dim + l][i] + pa->S[k * dim + l][j]) * g[l];
-            Tg[k] = s;
+        if (c->isotropic) {
+            double P = pa->S[0][i] + pa->S[0][j];
+            for (int k = 0; k < dim; k++)
+                Tg[k] = P * g[k];
+        } else {
+            for (int k = 0; k < dim; k++) {
+                double s = 0.0;
+                for (int l = 0; l < dim; l++)
+                    s += (pa->S[k * dim + l][i] + pa->S[k * dim + l][j]) * g[l];
+                Tg[k] = s;
+            }
         }
         if (c->as_eps > 0) {
             double fab = pow(w * c->as_inv_wdx, c->as_n);
@@ -428,11 +474,12 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
     if (kind == PASS_DENSITY) {
         f[n++] = &o->rhoH;
         f[n++] = &o->nnb;
-        if (c->summation) f[n++] = &o->drho;
+        if (c->summation || c->fused_continuity) f[n++] = &o->drho;
         if (c->normalized) f[n++] = &o->wsum;
     } else if (kind == PASS_GRADIENT) {
         if (c->continuity) f[n++] = &o->drho;
-        for (int k = 0; k < c->dim * c->dim; k++) f[n++] = &o->S[k];
+        if (!c->isotropic)
+            for (int k = 0; k < c->dim * c->dim; k++) f[n++] = &o->S[k];
         if (c->two_step)
             for (int d = 0; d < c->dim; d++) f[n++] = &o->q[d];
         if (c->xsph > 0)
@@ -446,9 +493,6 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
 
 /* The pair bodies with the dimension as a compile-time constant: the loops
  * over components unroll. */
-#define density_pair_1(c, i, j) density_pair(c, i, j, 1)
-#define density_pair_2(c, i, j) density_pair(c, i, j, 2)
-#define density_pair_3(c, i, j) density_pair(c, i, j, 3)
 #define gradient_pair_1(c, i, j) gradient_pair(c, i, j, 1)
 #define gradient_pair_2(c, i, j) gradient_pair(c, i, j, 2)
 #define gradient_pair_3(c, i, j) gradient_pair(c, i, j, 3)
@@ -459,15 +503,75 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
 #define force_far_pair_2(c, i, j) force_pair(c, i, j, 2, 0)
 #define force_far_pair_3(c, i, j) force_pair(c, i, j, 3, 0)
 
-#define DEFINE_CELL_RANGE_PASS(NAME, PAIR)                                       \
+/* The density pass over cells c0 .. c1 - 1: for each particle, the
+ * candidates of its own cell (after it) and of the forward neighbour cells
+ * (GRID_CELL_PAIRS' order) are scanned in chunks of contiguous sorted
+ * positions; the scan keeps the slots closer than r_max without a branch
+ * (most candidates are beyond r_max, and a data-dependent branch there
+ * mispredicts), then density_pair runs on the kept ones in the same order. */
+#define SCAN_CHUNK 64
+
+PAIR_INLINE size_t scan_candidates(const neighbour_grid *g, const double xi[3], size_t w0,
+                                   size_t w1, double r2max, uint32_t *slot, double *r2,
+                                   const int dim)
+{
+    size_t n = 0;
+    for (size_t w = w0; w < w1; w++) {
+        double s = 0.0;
+        for (int d = 0; d < dim; d++) {
+            double dx = xi[d] - g->sx[d][w];
+            s += dx * dx;
+        }
+        slot[n] = (uint32_t)w;
+        r2[n] = s;
+        n += s < r2max;
+    }
+    return n;
+}
+
+PAIR_INLINE void density_range(const neighbour_grid *g, pass_ctx *c, size_t i,
+                               const double xi[3], size_t w0, size_t w1, const int dim)
+{
+    uint32_t slot[SCAN_CHUNK];
+    double r2[SCAN_CHUNK];
+    for (size_t a = w0; a < w1; a += SCAN_CHUNK) {
+        size_t b = a + SCAN_CHUNK < w1 ? a + SCAN_CHUNK : w1;
+        size_t n = scan_candidates(g, xi, a, b, c->r2max, slot, r2, dim);
+        for (size_t k = 0; k < n; k++) {
+            size_t j = g->order[slot[k]];
+            if (i < c->no || j < c->no) /* halo-halo pairs serve no owned particle */
+                density_pair(c, i, j, r2[k], dim);
+        }
+    }
+}
+
+PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *c, size_t c0, size_t c1,
+                               const int dim)
+{
+    for (size_t cell = c0; cell < c1; cell++) {
+        const size_t b0 = g->cell_start[cell], b1 = g->cell_start[cell + 1];
+        const size_t *nbr = g->cell_nbr + cell * SPH_HALF_STENCIL_MAX;
+        for (size_t u = b0; u < b1; u++) {
+            const size_t i = g->order[u];
+            double xi[3];
+            for (int d = 0; d < dim; d++)
+                xi[d] = g->sx[d][u];
+            density_range(g, c, i, xi, u + 1, b1, dim);
+            for (int s = 0; s < g->cell_nnbr[cell]; s++)
+                density_range(g, c, i, xi, g->cell_start[nbr[s]], g->cell_start[nbr[s] + 1],
+                              dim);
+        }
+    }
+}
+
+#define DEFINE_DENSITY_PASS(NAME, DIM)                                           \
     static void NAME(const neighbour_grid *g, pass_ctx *c, size_t c0, size_t c1) \
     {                                                                            \
-        for (size_t cell = c0; cell < c1; cell++)                                \
-            GRID_CELL_PAIRS(g, cell, c->no, PAIR, c);                            \
+        density_cells(g, c, c0, c1, DIM);                                        \
     }
-DEFINE_CELL_RANGE_PASS(density_cells_1, density_pair_1)
-DEFINE_CELL_RANGE_PASS(density_cells_2, density_pair_2)
-DEFINE_CELL_RANGE_PASS(density_cells_3, density_pair_3)
+DEFINE_DENSITY_PASS(density_cells_1, 1)
+DEFINE_DENSITY_PASS(density_cells_2, 2)
+DEFINE_DENSITY_PASS(density_cells_3, 3)
 
 #define DEFINE_LIST_PASS(NAME, PAIR)                                             \
     static void NAME(pass_ctx *c, const pair_list *l)                            \
@@ -662,18 +766,20 @@ int rates_compute(sph_sim *sim)
 
     double *zero[16];
     int nz = 0;
-    for (int k = 0; k < dim * dim; k++)
-        zero[nz++] = pa->S[k];
+    if (!c.isotropic)
+        for (int k = 0; k < dim * dim; k++)
+            zero[nz++] = pa->S[k];
     for (int d = 0; d < dim; d++) {
         zero[nz++] = pa->q[d];
         zero[nz++] = pa->xs[d];
     }
-    if (c.continuity)
+    if (c.continuity && !c.fused_continuity)
         zero[nz++] = pa->drho;
     parallel_zero(sim, zero, nz, no);
-    run_pass(sim, &c, PASS_GRADIENT);
+    if (!c.fused_continuity)
+        run_pass(sim, &c, PASS_GRADIENT);
     finish_stress(sim, &c);
-    for (int k = 0; k < dim * dim; k++)
+    for (int k = 0; k < (c.isotropic ? 1 : dim * dim); k++)
         halos_copy(sim, pa->S[k]);
     if (c.two_step)
         for (int d = 0; d < dim; d++)
