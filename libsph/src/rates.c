@@ -49,9 +49,10 @@ typedef struct pass_ctx {
     /* eta = zeta = 0: the stress is -p I, one scalar -p/rho^2 per particle
      * (in S[0]) instead of a tensor, and the velocity gradient is not needed */
     int isotropic;
-    /* no pass needs the velocity gradient (isotropic, no two-step heat flux,
-     * no XSPH): the continuity sum moves into the density pass and the
-     * gradient pass is skipped - two pair passes instead of three */
+    /* continuity density and no pass needs the velocity gradient
+     * (isotropic, no two-step heat flux): the continuity and XSPH sums,
+     * which need only x, u, m and the (known) rho, move into the density
+     * pass and the gradient pass is skipped - two pair passes, not three */
     int fused_continuity;
     double kappa, heat_eps_h2;
     double as_eps, as_n, as_inv_wdx;
@@ -124,7 +125,7 @@ static void ctx_init(pass_ctx *c, sph_sim *sim)
     c->av = c->av_alpha > 0 || c->av_beta > 0;
     c->ac_alpha = sim->par.ac_alpha;
     c->xsph = sim->par.xsph;
-    c->fused_continuity = c->continuity && c->isotropic && !c->two_step && !(c->xsph > 0);
+    c->fused_continuity = c->continuity && c->isotropic && !c->two_step;
     c->h = sim->par.h;
     c->min_r2 = HUGE_VAL;
     c->min_i = c->min_j = 0;
@@ -162,6 +163,20 @@ PAIR_INLINE void pair_list_push(pass_ctx *c, pair_list *l, size_t i, size_t j)
     l->n++;
 }
 
+/* XSPH (Monaghan 1989): the drift correction eps m_b/rhobar (u_b - u_a) W
+ * of a near pair, W = w at its distance. */
+PAIR_INLINE void xsph_pair(pass_ctx *c, size_t i, size_t j, double w, int ai, int aj,
+                           const int dim)
+{
+    const particle_arrays *pa = c->pa;
+    double s = c->xsph * w / (0.5 * (pa->rho[i] + pa->rho[j]));
+    for (int d = 0; d < dim; d++) {
+        double du = pa->v[d][i] - pa->v[d][j];
+        if (ai) c->o.xs[d][i] -= s * pa->m[j] * du;
+        if (aj) c->o.xs[d][j] += s * pa->m[i] * du;
+    }
+}
+
 /* A pair closer than the longest interaction radius, at squared distance
  * r2: record it and add its density terms. */
 PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, const int dim)
@@ -194,6 +209,8 @@ PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, const 
                 udotg += (pa->v[d][i] - pa->v[d][j]) * (f * dx[d]);
             if (ai) c->o.drho[i] += pa->m[j] * udotg;
             if (aj) c->o.drho[j] += pa->m[i] * udotg;
+            if (c->xsph > 0)
+                xsph_pair(c, i, j, w, ai, aj, dim);
         }
         if (c->summation) {
             double w = kernel_sampled_w(c->wh, r);
@@ -233,6 +250,8 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
                 pa->wsum[i] = pa->m[i] / pa->rho[i] * w0h;
         } else if (c->fused_continuity) {
             pa->drho[i] = 0.0;
+            for (int d = 0; d < c->dim; d++)
+                pa->xs[d][i] = 0.0;
         }
     }
     run_pass(sim, c, PASS_DENSITY);
@@ -285,14 +304,8 @@ PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
                 if (ai) c->o.S[k * dim + l][i] += vi * t;
                 if (aj) c->o.S[k * dim + l][j] += vj * t;
             }
-    if (c->xsph > 0) {
-        /* XSPH (Monaghan 1989): drift correction eps m_b/rhobar (u_b - u_a) W */
-        double s = c->xsph * w / (0.5 * (pa->rho[i] + pa->rho[j]));
-        for (int d = 0; d < dim; d++) {
-            if (ai) c->o.xs[d][i] -= s * pa->m[j] * du[d];
-            if (aj) c->o.xs[d][j] += s * pa->m[i] * du[d];
-        }
-    }
+    if (c->xsph > 0)
+        xsph_pair(c, i, j, w, ai, aj, dim);
     if (c->two_step) {
         /* q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g ; q_b has the same form */
         double dT = pa->T[j] - pa->T[i];
@@ -476,6 +489,8 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
         f[n++] = &o->nnb;
         if (c->summation || c->fused_continuity) f[n++] = &o->drho;
         if (c->normalized) f[n++] = &o->wsum;
+        if (c->fused_continuity && c->xsph > 0)
+            for (int d = 0; d < c->dim; d++) f[n++] = &o->xs[d];
     } else if (kind == PASS_GRADIENT) {
         if (c->continuity) f[n++] = &o->drho;
         if (!c->isotropic)
@@ -771,7 +786,8 @@ int rates_compute(sph_sim *sim)
             zero[nz++] = pa->S[k];
     for (int d = 0; d < dim; d++) {
         zero[nz++] = pa->q[d];
-        zero[nz++] = pa->xs[d];
+        if (!c.fused_continuity) /* else summed by the density pass */
+            zero[nz++] = pa->xs[d];
     }
     if (c.continuity && !c.fused_continuity)
         zero[nz++] = pa->drho;
