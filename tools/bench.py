@@ -1,53 +1,83 @@
 #!/usr/bin/env python3
 """tools/bench.py - libsph's CPU benchmark (a program, never a test).
 
-    python3 tools/bench.py [--quick] [--repeats R] [--threads 1,2] [--json FILE]
-                           [--sizes drop2d=1e3,1e4 ...] [--peer pysph]
+    tools/bench [--quick] [--repeats R] [--steps S] [--threads 1,2]
+                [--sizes drop2d=1e3,1e4 ...] [--cases drop2d,drop3d,elliptical_drop]
+                [--peer pysph] [--json FILE]
 
-Runs drop2d (a square block, the default case's physics) at N = 1e3, 1e4,
-1e5, 1e6, drop3d (a cube) at 1e4, 1e5, and elliptical_drop (Tait fluid,
-cubic spline, PySPH's resolution) when its case exists, each at every thread
-count, several repeats, and prints the median over repeats of
+Runs drop2d (a square block with the default case's physics: hyperbolic
+kernel, vdW with cohesion at H = 2h, viscosity, single-step heat flux,
+scaling thermostat) at N = 1e3, 1e4, 1e5, 1e6, drop3d (a cube, same
+physics) at 1e4, 1e5, and elliptical_drop (cases/elliptical_drop.toml:
+PySPH's example at its resolution, Gaussian kernel, Tait EOS, artificial
+viscosity), each at every thread count, and prints the median over repeats
+of
 
-  us/particle-step   wall time of sph_step / (N x steps)
-  ns/pair            wall time / (pair interactions per step); a pair
-                     interaction is one unordered pair of particles closer
-                     than the longest interaction radius (kernel support x
-                     max(h, H)), counted once per step although the three
-                     pair passes (density, gradient, force) each visit it
-  neighbours         mean number of particles within that radius
-  bytes/particle     growth of the process's resident memory from before
-                     creating the simulation to after its first steps, / N
-  speed-up           time at 1 thread / time at T threads (same N, same run)
+  us/p-step   wall time of sph_step / (N x steps)
+  ns/pair     wall time per step / pair interactions per step.  A pair
+              interaction is one unordered pair of particles closer than
+              the longest interaction radius (kernel support x max(h, H)),
+              counted once per step although the three pair passes
+              (density, gradient, force) each visit it
+  neigh       2 x pairs / N: mean number of interaction partners
+  B/part      growth of the process's resident memory from before the
+              simulation is created to after its timed steps, / N (the
+              first repeat: later ones reuse freed memory)
+  speed-up    time at 1 thread / time at T threads (same N, same run)
+  spread      (max - min) / median of the repeats
 
-Each measurement steps a fresh simulation a few warm-up steps, then times
-enough steps for about --seconds seconds of work.  Absolute times on a shared
-machine are noisy: compare ratios measured in one run.
+Every repeat builds a fresh simulation, runs 2 untimed warm-up steps and
+times the same --steps steps (default 20: 0.1 time units of drop2d), so
+every N is measured in the same physical state (the block has not yet
+contracted).  Small N gets more repeats, so that each measurement holds at
+least --seconds of timed work.
 
---peer pysph installs PySPH (PyPI `pysph`, builds from source, several
-minutes) into a private virtual environment under build-bench/ and times its
-own elliptical_drop example at the same N and steps in the same run.
+--peer pysph installs PySPH (PyPI `pysph`, builds from source, ~3.5 minutes)
+into a private virtual environment under build-bench/ and times its own
+elliptical_drop example at the same N, kernel and steps, in the same run
+(tools/bench_peer_pysph.py; see there how start-up and PySPH's code
+generation are kept out of its time), and prints the ratio.
+
+Absolute times on a shared machine are noisy: compare ratios measured in
+one run, on a quiet machine.  OpenBLAS/MKL threads of numpy are pinned to 1
+here (they would spin on the cores libsph's threads need); libsph itself
+sets no environment.
 """
-import argparse
-import json
 import os
-import pathlib
-import statistics
-import subprocess
-import sys
-import time
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")   # before numpy is imported
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import pathlib  # noqa: E402
+import platform  # noqa: E402
+import statistics  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+
+#: the targets of issue 6
+FLAT_WITHIN = 0.25          # drop2d us/p-step, 1e3 .. 1e6, max/min - 1
+SPEEDUP_2 = 1.8             # 2 threads vs 1 on the 1e5 cases
+PEER_RATIO = 10.0           # PySPH time per step / libsph's
+MEMORY_1E6_2D = 2 * 2**30   # bytes for 1e6 particles in 2D
 
 
-def import_front():
+def import_front(build=None):
+    """pysph_front from the environment, else from the build tree."""
+    if build:
+        sys.path.insert(0, str(pathlib.Path(build).resolve()))
     try:
-        import pysph_front  # noqa: F401
+        import pysph_front
     except ImportError:
         sys.path.insert(0, str(ROOT / "build"))
-    import pysph_front
+        import pysph_front
     return pysph_front
 
 
@@ -59,76 +89,125 @@ def rss_bytes():
     return 0
 
 
-def drop_setup(sph, dim, n_target):
+def count_pairs(pos, rc, chunk=65536):
+    """Unordered pairs closer than rc, counted in chunks of particles (no
+    pair list is materialised: 1e6 particles need ~100 MB here)."""
+    pos = np.asarray(pos, dtype=np.float64)
+    n, dim = pos.shape
+    cell = np.floor((pos - pos.min(axis=0)) / rc).astype(np.int64) + 1
+    ncell = cell.max(axis=0) + 2
+    strides = np.cumprod(np.concatenate([[1], ncell[:-1]]))
+    key = cell @ strides
+    order = np.argsort(key, kind="stable")
+    skey, spos = key[order], pos[order]
+    offsets = np.array(np.meshgrid(*[[-1, 0, 1]] * dim, indexing="ij")).reshape(dim, -1).T
+    total = 0
+    for a in range(0, n, chunk):
+        ci, pi = cell[order[a:a + chunk]], spos[a:a + chunk]
+        idx = np.arange(a, min(a + chunk, n))
+        for off in offsets:
+            nkey = (ci + off) @ strides
+            lo = np.searchsorted(skey, nkey, side="left")
+            cnt = np.searchsorted(skey, nkey, side="right") - lo
+            if cnt.sum() == 0:
+                continue
+            i = np.repeat(np.arange(len(idx)), cnt)
+            j = np.repeat(lo - np.concatenate([[0], np.cumsum(cnt)[:-1]]), cnt) \
+                + np.arange(int(cnt.sum()))
+            keep = idx[i] < j
+            d2 = np.sum((pi[i[keep]] - spos[j[keep]]) ** 2, axis=1)
+            total += int(np.count_nonzero(d2 < rc * rc))
+    return total
+
+
+# ---- the cases ----------------------------------------------------------------
+
+def drop_builder(sph, dim, n_target):
     """A block of ~n_target particles with the drop2d physics (CASES.md)."""
     side = max(2, int(round(n_target ** (1.0 / dim))))
     pos = sph.shapes.block([side] * dim, dx=1.0 if dim == 2 else 0.9)
+    T0 = 0.2 if dim == 2 else 0.3
     params = dict(h=1.0, H=2.0, eta=1.0, zeta=0.1, kappa=5.0, dt=0.005,
-                  thermostat="scaling", thermostat_T=0.2 if dim == 2 else 0.3,
-                  thermostat_tau=5.0)
-    return pos, params, dict(mass=1.0, temperature=params["thermostat_T"])
+                  thermostat="scaling", thermostat_T=T0, thermostat_tau=5.0)
+
+    def build(threads):
+        sim = sph.Simulation(dim, kernel="hyperbolic", eos="vdw", threads=threads, **params)
+        sim.add_particles(pos, mass=1.0, temperature=T0)
+        return sim
+    return len(pos), build
 
 
-def interaction_pairs(sph, pos, radius):
-    i, j, _ = sph.analysis.pairs_within(pos, radius)
-    return len(i)
+def case_builder(sph, name):
+    """A case file of cases/, as `sph run` builds it."""
+    from pysph_front import case_build
+    with case_build.load_case(name) as probe:
+        n = probe.n
+
+    def build(threads):
+        return case_build.load_case(name, threads=threads)
+    return n, build
 
 
-def measure(sph, dim, pos, params, particle_kw, threads, seconds, kernel="hyperbolic",
-            eos="vdw"):
+def cohesive(eos):
+    """Whether EOS table `eos` has a cohesive (long-range, H) part."""
+    from pysph_front._native import ffi, lib
+    return lib.sph_eos_find(eos.encode()).cohesive != ffi.NULL
+
+
+def time_one(sph, build, threads, steps):
+    """(seconds per step, memory growth, positions, interaction radius)."""
     rss0 = rss_bytes()
-    with sph.Simulation(dim, kernel=kernel, eos=eos, threads=threads, **params) as sim:
-        sim.add_particles(pos, **particle_kw)
+    sim = build(threads)
+    try:
         sim.init()
         sim.step(2)                                    # warm-up: caches, buffers
-        t0 = time.perf_counter()
-        sim.step(1)
-        one = max(time.perf_counter() - t0, 1e-6)
-        steps = max(3, min(2000, int(seconds / one)))
         t0 = time.perf_counter()
         sim.step(steps)
         wall = time.perf_counter() - t0
         mem = rss_bytes() - rss0
         x = sim.field("position")
-        support = sph.kernel_support(kernel) * max(sim.get("h"), sim.get("H") or 0)
-    return wall / steps, steps, mem, x, support
+        h, H = sim.get("h"), sim.get("H")
+        radius = sph.kernel_support(sim.kernel) * (max(h, H or 2 * h) if cohesive(sim.eos) else h)
+    finally:
+        sim.close()
+    return wall / steps, mem, x, radius
 
 
-def run_case(sph, name, dim, n_target, threads_list, repeats, seconds):
-    pos, params, kw = drop_setup(sph, dim, n_target)
-    n = len(pos)
-    rows = []
-    base = None
+def run_case(sph, name, build, n, threads_list, repeats, steps, seconds, log):
+    rows, base = [], None
     for threads in threads_list:
-        times, mems = [], []
-        for _ in range(repeats):
-            t_step, steps, mem, x, support = measure(sph, dim, pos, params, kw, threads, seconds)
+        times, mems, x, radius = [], [], None, None
+        want = repeats
+        while len(times) < want:
+            t_step, mem, x, radius = time_one(sph, build, threads, steps)
             times.append(t_step)
             mems.append(mem)
+            if len(times) == 1:     # small N: more repeats for --seconds of work
+                want = max(repeats, min(200, math.ceil(seconds / (t_step * steps))))
         med = statistics.median(times)
-        pairs = interaction_pairs(sph, x, support)
-        if threads == threads_list[0]:
+        pairs = count_pairs(x, radius)
+        if threads == 1:
             base = med
-        rows.append(dict(case=name, dim=dim, n=n, threads=threads, steps=steps,
-                         repeats=repeats, seconds_per_step=med,
+        rows.append(dict(case=name, dim=int(x.shape[1]), n=n, threads=threads, steps=steps,
+                         repeats=len(times), seconds_per_step=med,
                          us_per_particle_step=1e6 * med / n,
                          ns_per_pair=1e9 * med / max(pairs, 1),
                          pairs_per_step=pairs, neighbours=2.0 * pairs / n,
-                         bytes_per_particle=statistics.median(mems) / n,
-                         speedup=base / med if threads_list[0] == 1 else None,
+                         bytes_per_particle=mems[0] / n,
+                         speedup=base / med if base else None,
                          spread=(max(times) - min(times)) / med))
-        print(format_row(rows[-1]), flush=True)
+        log(format_row(rows[-1]))
     return rows
 
 
-HEADER = (f"{'case':<10} {'N':>8} {'thr':>3} {'steps':>6} {'us/p-step':>10} "
+HEADER = (f"{'case':<15} {'N':>8} {'thr':>3} {'steps':>5} {'reps':>4} {'us/p-step':>9} "
           f"{'ns/pair':>8} {'neigh':>6} {'B/part':>7} {'speed-up':>8} {'spread':>6}")
 
 
 def format_row(r):
     sp = f"{r['speedup']:.2f}" if r.get("speedup") else "-"
-    return (f"{r['case']:<10} {r['n']:>8} {r['threads']:>3} {r['steps']:>6} "
-            f"{r['us_per_particle_step']:>10.3f} {r['ns_per_pair']:>8.2f} "
+    return (f"{r['case']:<15} {r['n']:>8} {r['threads']:>3} {r['steps']:>5} {r['repeats']:>4} "
+            f"{r['us_per_particle_step']:>9.3f} {r['ns_per_pair']:>8.2f} "
             f"{r['neighbours']:>6.1f} {r['bytes_per_particle']:>7.0f} {sp:>8} "
             f"{100 * r['spread']:>5.0f}%")
 
@@ -141,37 +220,124 @@ def parse_sizes(items):
     return sizes
 
 
+# ---- verdicts -------------------------------------------------------------------
+
+def verdicts(rows, peer_rows):
+    """The issue's targets, each as (name, measured text, met?)."""
+    out = []
+    one = [r for r in rows if r["case"] == "drop2d" and r["threads"] == 1]
+    if len(one) >= 2:
+        c = [r["us_per_particle_step"] for r in one]
+        flat = max(c) / min(c) - 1
+        out.append((f"drop2d us/p-step flat within {FLAT_WITHIN:.0%}, N = {one[0]['n']}"
+                    f"..{one[-1]['n']} (1 thread)",
+                    f"{min(c):.3f}..{max(c):.3f} us: max/min - 1 = {flat:.0%}",
+                    flat <= FLAT_WITHIN))
+    for r in rows:
+        if r["case"] == "drop2d" and r["n"] >= 900_000 and r["threads"] == 1:
+            mem = r["bytes_per_particle"] * 1e6
+            out.append(("1e6 particles in 2D fit in 2 GiB", f"{mem / 2**30:.2f} GiB "
+                        f"({r['bytes_per_particle']:.0f} B/particle)", mem <= MEMORY_1E6_2D))
+    for r in rows:
+        if r["threads"] == 2 and 50_000 <= r["n"] <= 200_000 and r["speedup"]:
+            out.append((f"{r['case']} N = {r['n']}: 2 threads >= {SPEEDUP_2}x",
+                        f"{r['speedup']:.2f}x", r["speedup"] >= SPEEDUP_2))
+    for p in peer_rows:
+        if p["code"] == "ratio":
+            per_eval = (f", {p['per_evaluation']:.1f}x per force evaluation"
+                        if p.get("per_evaluation") else "")
+            out.append((f"elliptical_drop vs PySPH, {p['threads']} thread(s): >= {PEER_RATIO:g}x",
+                        f"{p['per_step']:.1f}x per step{per_eval}", p["per_step"] >= PEER_RATIO))
+    return out
+
+
+def machine():
+    info = {"machine": platform.machine(), "cores": len(os.sched_getaffinity(0)),
+            "python": platform.python_version()}
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                info["cpu"] = line.split(":", 1)[1].strip()
+            elif line.startswith("cpu MHz"):
+                info["mhz"] = float(line.split(":", 1)[1])
+            if "cpu" in info and "mhz" in info:
+                break
+    except OSError:
+        pass
+    info["load_before"] = os.getloadavg()[0]
+    return info
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="small sizes, one repeat (a smoke run)")
+    ap.add_argument("--quick", action="store_true",
+                    help="small sizes, few repeats: a smoke run of a minute")
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=20, help="timed steps per repeat")
     ap.add_argument("--threads", default="1,2", help="comma-separated thread counts")
-    ap.add_argument("--seconds", type=float, default=2.0, help="timed work per measurement")
+    ap.add_argument("--seconds", type=float, default=1.0,
+                    help="least timed work per measurement (more repeats for small N)")
     ap.add_argument("--sizes", nargs="*", default=[],
                     help="override sizes, e.g. drop2d=1e3,1e4 drop3d=1e4")
-    ap.add_argument("--json", help="write the rows as JSON to this file")
+    ap.add_argument("--cases", default="drop2d,drop3d,elliptical_drop")
+    ap.add_argument("--build", help="libsph build folder holding pysph_front (default: "
+                    "an installed pysph_front, else build/)")
+    ap.add_argument("--json", help="write the rows, verdicts and machine as JSON here")
     ap.add_argument("--peer", choices=["pysph"], help="also time a peer code")
+    ap.add_argument("--peer-steps", type=int, default=200,
+                    help="timed steps of the peer comparison (at most 1090)")
     args = ap.parse_args(argv)
-    sph = import_front()
+    sph = import_front(args.build)
     sizes = {"drop2d": [1000, 10000, 100000, 1000000], "drop3d": [10000, 100000]}
     if args.quick:
         sizes = {"drop2d": [1000, 10000], "drop3d": [10000]}
-        args.repeats = 1
-        args.seconds = min(args.seconds, 0.5)
+        args.repeats, args.steps, args.seconds = 1, 5, 0.2
     sizes.update(parse_sizes(args.sizes))
     threads = [int(t) for t in args.threads.split(",")]
-    print(f"libsph {sph.__version__}, {os.cpu_count()} cores, threads {threads}, "
-          f"{args.repeats} repeats, ~{args.seconds:g} s per measurement")
-    print(HEADER)
+    cases = [c for c in args.cases.split(",") if c]
+    mach = machine()
+
+    def log(s):
+        print(s, flush=True)
+    log(f"libsph {sph.__version__}; {mach.get('cpu', '?')}, {mach['cores']} cores; threads "
+        f"{threads}; {args.steps} timed steps per repeat, >= {args.repeats} repeats; "
+        f"load {mach['load_before']:.2f}")
+    log(HEADER)
     rows = []
-    for case, dim in (("drop2d", 2), ("drop3d", 3)):
-        for n in sizes.get(case, []):
-            rows += run_case(sph, case, dim, n, threads, args.repeats, args.seconds)
+    t0 = time.perf_counter()
+    for case in cases:
+        if case in ("drop2d", "drop3d"):
+            for n in sizes.get(case, []):
+                n_real, build = drop_builder(sph, 2 if case == "drop2d" else 3, n)
+                rows += run_case(sph, case, build, n_real, threads, args.repeats, args.steps,
+                                 args.seconds, log)
+        else:
+            n_real, build = case_builder(sph, case)
+            rows += run_case(sph, case, build, n_real, threads, args.repeats, args.steps,
+                             args.seconds, log)
+    peer_rows = []
     if args.peer == "pysph":
-        print("peer comparison: see tools/bench_peer_pysph.py (elliptical_drop)", file=sys.stderr)
-        subprocess.run([sys.executable, str(ROOT / "tools" / "bench_peer_pysph.py")], check=False)
+        import bench_peer_pysph as peer
+        python = peer.ensure_pysph()
+        log("")
+        log(f"elliptical_drop against PySPH's own example, {args.peer_steps} steps "
+            f"(tools/bench_peer_pysph.py):")
+        peer_rows = peer.run(threads, steps=args.peer_steps, repeats=args.repeats,
+                             build=args.build, python=python)
+        log(peer.HEADER)
+        for r in peer_rows:
+            log(peer.format_row(r))
+        for line in peer.describe(peer_rows):
+            log(line)
+    log("")
+    met = verdicts(rows, peer_rows)
+    for name, value, ok in met:
+        log(f"{'MET ' if ok else 'MISS'}  {name}: {value}")
+    log(f"bench: {time.perf_counter() - t0:.0f} s")
     if args.json:
-        pathlib.Path(args.json).write_text(json.dumps(rows, indent=2))
+        pathlib.Path(args.json).write_text(json.dumps(
+            {"machine": mach, "args": vars(args), "rows": rows, "peer": peer_rows,
+             "targets": [dict(name=n, value=v, met=ok) for n, v, ok in met]}, indent=2) + "\n")
     return 0
 
 
