@@ -5,7 +5,10 @@ project('libsph', 'c',
   default_options: [
     'c_std=c99',
     'warning_level=3',        # -Wall -Wextra -Wpedantic
-    'buildtype=debugoptimized',
+    # -O3 with debug info: the pair loops gain ~10% over -O2 (tools/bench);
+    # -g keeps backtraces and profiles readable
+    'optimization=3',
+    'debug=true',
     'b_ndebug=if-release',
   ],
 )

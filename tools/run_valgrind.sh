@@ -4,7 +4,7 @@
 #
 #     bash tools/run_valgrind.sh [TEST...]
 #
-# builds build-rel (the ordinary debugoptimized build, no sanitizers) and
+# builds build-rel (the ordinary -O3 -g build, no sanitizers) and
 # runs every test of the suite c (or the named ones) as
 #   valgrind --error-exitcode=9 --leak-check=full
 #            --errors-for-leak-kinds=definite --suppressions=tests/valgrind.supp

@@ -26,6 +26,7 @@ slow_python_tests = {
   'drop2d_default': 'test_slow_drop2d.py',
   'install': 'test_slow_install.py',
 }
+named_slow_files = ['test_slow_drop2d.py', 'test_slow_install.py']  # (dict.values needs meson 1.10)
 
 # Validation tests (issue 4, 5): test_validation_*.py run in 'python',
 # test_slow_*.py beyond the two above in 'slow'; found at configure time.
@@ -36,7 +37,7 @@ foreach file : extra_tests
   stem = file.substring(5, -3)
   if file.startswith('test_validation_')
     python_tests += {stem: file}
-  elif file.startswith('test_slow_') and not slow_python_tests.values().contains(file)
+  elif file.startswith('test_slow_') and not named_slow_files.contains(file)
     slow_python_tests += {stem: file}
   endif
 endforeach
