@@ -21,7 +21,8 @@ static int double_arrays(particle_arrays *pa, double **out[], int max)
         out[n++] = &pa->xs[d];
     }
     double **scalars[] = {&pa->m, &pa->rho, &pa->rhoH, &pa->drho, &pa->e, &pa->de,
-                          &pa->T, &pa->p, &pa->pc, &pa->cs, &pa->wsum, &pa->nnb, &pa->R};
+                          &pa->T, &pa->p, &pa->pc, &pa->cs, &pa->wsum, &pa->nnb, &pa->R,
+                          &pa->pcr};
     for (size_t k = 0; k < sizeof scalars / sizeof scalars[0]; k++)
         out[n++] = scalars[k];
     for (int k = 0; k < 9; k++)

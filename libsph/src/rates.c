@@ -67,6 +67,16 @@ typedef struct pass_ctx {
     int list_failed;              /* out of memory growing the list        */
 } pass_ctx;
 
+/* The sums of a fixed particle i over a run of its pairs (i, j1), (i, j2),
+ * ... - the density pass visits them in a row and records them in a row
+ * for the list passes - kept in registers and added to i's arrays once per
+ * run, which halves the scattered read-modify-writes of a pass; only j's
+ * side is written per pair.  (Each pass reads only its own fields; the
+ * compiler drops the others.) */
+typedef struct i_sums {
+    double rhoH, nnb, drho, wsum, xs[3], S[9], q[3], a[3], de;
+} i_sums;
+
 /* Threads for one rate evaluation: at least SPH_MIN_PARTICLES_PER_THREAD
  * particles and a few cells per thread, since below that the fork and the
  * barriers cost more than they gain (and on a loaded machine, much more). */
@@ -165,21 +175,22 @@ PAIR_INLINE void pair_list_push(pass_ctx *c, pair_list *l, size_t i, size_t j)
 
 /* XSPH (Monaghan 1989): the drift correction eps m_b/rhobar (u_b - u_a) W
  * of a near pair, W = w at its distance. */
-PAIR_INLINE void xsph_pair(pass_ctx *c, size_t i, size_t j, double w, int ai, int aj,
+PAIR_INLINE void xsph_pair(pass_ctx *c, size_t i, size_t j, double w, int aj, i_sums *si,
                            const int dim)
 {
     const particle_arrays *pa = c->pa;
     double s = c->xsph * w / (0.5 * (pa->rho[i] + pa->rho[j]));
     for (int d = 0; d < dim; d++) {
         double du = pa->v[d][i] - pa->v[d][j];
-        if (ai) c->o.xs[d][i] -= s * pa->m[j] * du;
+        si->xs[d] -= s * pa->m[j] * du;
         if (aj) c->o.xs[d][j] += s * pa->m[i] * du;
     }
 }
 
 /* A pair closer than the longest interaction radius, at squared distance
  * r2: record it and add its density terms. */
-PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, const int dim)
+PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, i_sums *si,
+                              const int dim)
 {
     if (r2 < c->min_r2) {
         c->min_r2 = r2;
@@ -188,41 +199,57 @@ PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, const 
     }
     pair_list_push(c, r2 < c->r2h ? c->list : c->far, i, j);
     particle_arrays *pa = c->pa;
-    const int ai = i < c->no, aj = j < c->no;
+    const int aj = j < c->no;
     double r = sqrt(r2);
     if (c->cohesive && r2 < c->r2H) {
         double w = kernel_sampled_w(c->wH, r);
-        if (ai) c->o.rhoH[i] += pa->m[j] * w;
+        si->rhoH += pa->m[j] * w;
         if (aj) c->o.rhoH[j] += pa->m[i] * w;
     }
     if (r2 < c->r2h) {
-        if (ai) c->o.nnb[i] += 1.0;
+        si->nnb += 1.0;
         if (aj) c->o.nnb[j] += 1.0;
         if (c->fused_continuity && r2 > 0.0) {
-            /* gradient_pair's continuity term, the same operations in the
-             * same pair order: bit for bit the three-pass result */
+            /* gradient_pair's continuity term, the same operations */
             double dx[3], w, dw, udotg = 0.0;
             pair_r2(c, i, j, dx, dim);
             kernel_sampled_eval(c->wh, r, &w, &dw);
             double f = dw / r;
             for (int d = 0; d < dim; d++)
                 udotg += (pa->v[d][i] - pa->v[d][j]) * (f * dx[d]);
-            if (ai) c->o.drho[i] += pa->m[j] * udotg;
+            si->drho += pa->m[j] * udotg;
             if (aj) c->o.drho[j] += pa->m[i] * udotg;
             if (c->xsph > 0)
-                xsph_pair(c, i, j, w, ai, aj, dim);
+                xsph_pair(c, i, j, w, aj, si, dim);
         }
         if (c->summation) {
             double w = kernel_sampled_w(c->wh, r);
             /* numerator in drho (unused by summation), denominator in wsum */
-            if (ai) c->o.drho[i] += pa->m[j] * w;
+            si->drho += pa->m[j] * w;
             if (aj) c->o.drho[j] += pa->m[i] * w;
             if (c->normalized) {
-                if (ai) c->o.wsum[i] += pa->m[j] / pa->rho[j] * w;
+                si->wsum += pa->m[j] / pa->rho[j] * w;
                 if (aj) c->o.wsum[j] += pa->m[i] / pa->rho[i] * w;
             }
         }
     }
+}
+
+/* i's density-pass sums into its arrays (owned i only). */
+PAIR_INLINE void density_flush(pass_ctx *c, size_t i, const i_sums *si, const int dim)
+{
+    if (i >= c->no)
+        return;
+    if (c->cohesive)
+        c->o.rhoH[i] += si->rhoH;
+    c->o.nnb[i] += si->nnb;
+    if (c->summation || c->fused_continuity)
+        c->o.drho[i] += si->drho;
+    if (c->summation && c->normalized)
+        c->o.wsum[i] += si->wsum;
+    if (c->fused_continuity && !c->summation && c->xsph > 0)
+        for (int d = 0; d < dim; d++)
+            c->o.xs[d][i] += si->xs[d];
 }
 
 typedef enum pass_kind { PASS_DENSITY, PASS_GRADIENT, PASS_FORCE } pass_kind;
@@ -275,14 +302,14 @@ static void pass_density(sph_sim *sim, pass_ctx *c, int force_summation)
 /* ---- pass 2: velocity gradient, continuity, two-step heat flux ---------- */
 
 /* Pairs of the near list only (r < r_h). */
-PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
+PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, i_sums *si, const int dim)
 {
     double dx[3];
     double r2 = pair_r2(c, i, j, dx, dim);
     if (r2 == 0.0)
         return;
     particle_arrays *pa = c->pa;
-    const int ai = i < c->no, aj = j < c->no;
+    const int aj = j < c->no;
     double r = sqrt(r2), w, dw;
     kernel_sampled_eval(c->wh, r, &w, &dw);
     double f = dw / r, g[3], du[3], udotg = 0.0;
@@ -292,7 +319,7 @@ PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
         udotg += du[d] * g[d];
     }
     if (c->continuity) {
-        if (ai) c->o.drho[i] += pa->m[j] * udotg;
+        si->drho += pa->m[j] * udotg;
         if (aj) c->o.drho[j] += pa->m[i] * udotg;
     }
     /* (grad u)_a^{kl} += (m_b/rho_b) (u_b - u_a)^k g_l, the same form for b */
@@ -301,19 +328,36 @@ PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, const int dim)
         for (int k = 0; k < dim; k++)
             for (int l = 0; l < dim; l++) {
                 double t = -du[k] * g[l];
-                if (ai) c->o.S[k * dim + l][i] += vi * t;
+                si->S[k * dim + l] += vi * t;
                 if (aj) c->o.S[k * dim + l][j] += vj * t;
             }
     if (c->xsph > 0)
-        xsph_pair(c, i, j, w, ai, aj, dim);
+        xsph_pair(c, i, j, w, aj, si, dim);
     if (c->two_step) {
         /* q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g ; q_b has the same form */
         double dT = pa->T[j] - pa->T[i];
         for (int d = 0; d < dim; d++) {
-            if (ai) c->o.q[d][i] -= c->kappa * vi * dT * g[d];
+            si->q[d] -= c->kappa * vi * dT * g[d];
             if (aj) c->o.q[d][j] -= c->kappa * vj * dT * g[d];
         }
     }
+}
+
+PAIR_INLINE void gradient_flush(pass_ctx *c, size_t i, const i_sums *si, const int dim)
+{
+    if (i >= c->no)
+        return;
+    if (c->continuity)
+        c->o.drho[i] += si->drho;
+    if (!c->isotropic)
+        for (int k = 0; k < dim * dim; k++)
+            c->o.S[k][i] += si->S[k];
+    if (c->xsph > 0)
+        for (int d = 0; d < dim; d++)
+            c->o.xs[d][i] += si->xs[d];
+    if (c->two_step)
+        for (int d = 0; d < dim; d++)
+            c->o.q[d][i] += si->q[d];
 }
 
 /* From the velocity gradient G (held in S) to S/rho^2 with
@@ -337,6 +381,8 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
                 double ptot = pa->p[i] + pa->pc[i];
                 pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
             }
+            if (c->cohesive)
+                pa->pcr[i] = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]);
         }
         return;
     }
@@ -362,6 +408,8 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
             double ptot = pa->p[i] + pa->pc[i];
             pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
         }
+        if (c->cohesive)
+            pa->pcr[i] = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]);
     }
 }
 
@@ -369,14 +417,15 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
 
 /* near: the pair is from the near list (r < r_h), else from the far list
  * (r_h <= r < r_H: cohesion only); a compile-time constant. */
-PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim, const int near)
+PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, i_sums *si, const int dim,
+                            const int near)
 {
     double dx[3];
     double r2 = pair_r2(c, i, j, dx, dim);
     if (r2 == 0.0)
         return;
     particle_arrays *pa = c->pa;
-    const int ai = i < c->no, aj = j < c->no;
+    const int aj = j < c->no;
     const double mi = pa->m[i], mj = pa->m[j];
     double r = sqrt(r2), du[3];
     for (int d = 0; d < dim; d++)
@@ -454,8 +503,7 @@ PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim, cons
         double w, dw;
         kernel_sampled_eval(c->wH, r, &w, &dw);
         double f = dw / r;
-        double C = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]) +
-                   pa->pc[j] / (pa->rhoH[j] * pa->rhoH[j]);
+        double C = pa->pcr[i] + pa->pcr[j];
         double ug = 0.0;
         for (int d = 0; d < dim; d++) {
             double gH = f * dx[d];
@@ -466,16 +514,23 @@ PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, const int dim, cons
     }
     /* a gets +m_b acc, b gets -m_a acc (grad_b W_ba = -g); the energy term is
      * symmetric in a and b */
-    if (ai) {
-        for (int d = 0; d < dim; d++)
-            c->o.a[d][i] += mj * acc[d];
-        c->o.de[i] += mj * (work + heat);
-    }
+    for (int d = 0; d < dim; d++)
+        si->a[d] += mj * acc[d];
+    si->de += mj * (work + heat);
     if (aj) {
         for (int d = 0; d < dim; d++)
             c->o.a[d][j] -= mi * acc[d];
         c->o.de[j] += mi * (work - heat);
     }
+}
+
+PAIR_INLINE void force_flush(pass_ctx *c, size_t i, const i_sums *si, const int dim)
+{
+    if (i >= c->no)
+        return;
+    for (int d = 0; d < dim; d++)
+        c->o.a[d][i] += si->a[d];
+    c->o.de[i] += si->de;
 }
 
 /* ---- pass execution: serial or OpenMP threads ------------------------------ */
@@ -508,15 +563,15 @@ static int pass_fields(const pass_ctx *c, pass_kind kind, pass_out *o, double **
 
 /* The pair bodies with the dimension as a compile-time constant: the loops
  * over components unroll. */
-#define gradient_pair_1(c, i, j) gradient_pair(c, i, j, 1)
-#define gradient_pair_2(c, i, j) gradient_pair(c, i, j, 2)
-#define gradient_pair_3(c, i, j) gradient_pair(c, i, j, 3)
-#define force_pair_1(c, i, j) force_pair(c, i, j, 1, 1)
-#define force_pair_2(c, i, j) force_pair(c, i, j, 2, 1)
-#define force_pair_3(c, i, j) force_pair(c, i, j, 3, 1)
-#define force_far_pair_1(c, i, j) force_pair(c, i, j, 1, 0)
-#define force_far_pair_2(c, i, j) force_pair(c, i, j, 2, 0)
-#define force_far_pair_3(c, i, j) force_pair(c, i, j, 3, 0)
+#define gradient_pair_1(c, i, j, si) gradient_pair(c, i, j, si, 1)
+#define gradient_pair_2(c, i, j, si) gradient_pair(c, i, j, si, 2)
+#define gradient_pair_3(c, i, j, si) gradient_pair(c, i, j, si, 3)
+#define force_pair_1(c, i, j, si) force_pair(c, i, j, si, 1, 1)
+#define force_pair_2(c, i, j, si) force_pair(c, i, j, si, 2, 1)
+#define force_pair_3(c, i, j, si) force_pair(c, i, j, si, 3, 1)
+#define force_far_pair_1(c, i, j, si) force_pair(c, i, j, si, 1, 0)
+#define force_far_pair_2(c, i, j, si) force_pair(c, i, j, si, 2, 0)
+#define force_far_pair_3(c, i, j, si) force_pair(c, i, j, si, 3, 0)
 
 /* The density pass over cells c0 .. c1 - 1: for each particle, the
  * candidates of its own cell (after it) and of the forward neighbour cells
@@ -545,7 +600,8 @@ PAIR_INLINE size_t scan_candidates(const neighbour_grid *g, const double xi[3], 
 }
 
 PAIR_INLINE void density_range(const neighbour_grid *g, pass_ctx *c, size_t i,
-                               const double xi[3], size_t w0, size_t w1, const int dim)
+                               const double xi[3], size_t w0, size_t w1, i_sums *si,
+                               const int dim)
 {
     uint32_t slot[SCAN_CHUNK];
     double r2[SCAN_CHUNK];
@@ -555,14 +611,19 @@ PAIR_INLINE void density_range(const neighbour_grid *g, pass_ctx *c, size_t i,
         for (size_t k = 0; k < n; k++) {
             size_t j = g->order[slot[k]];
             if (i < c->no || j < c->no) /* halo-halo pairs serve no owned particle */
-                density_pair(c, i, j, r2[k], dim);
+                density_pair(c, i, j, r2[k], si, dim);
         }
     }
 }
 
-PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *c, size_t c0, size_t c1,
-                               const int dim)
+PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *shared, size_t c0,
+                               size_t c1, const int dim)
 {
+    /* A private copy whose address never escapes (every use is inlined):
+     * the compiler may keep its fields in registers, where a store through
+     * a double * could otherwise alias c->min_r2 or any other double of
+     * the context and force reloads in the inner loops. */
+    pass_ctx local = *shared, *c = &local;
     for (size_t cell = c0; cell < c1; cell++) {
         const size_t b0 = g->cell_start[cell], b1 = g->cell_start[cell + 1];
         const size_t *nbr = g->cell_nbr + cell * SPH_HALF_STENCIL_MAX;
@@ -571,12 +632,18 @@ PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *c, size_t c0, 
             double xi[3];
             for (int d = 0; d < dim; d++)
                 xi[d] = g->sx[d][u];
-            density_range(g, c, i, xi, u + 1, b1, dim);
+            i_sums si = {0};
+            density_range(g, c, i, xi, u + 1, b1, &si, dim);
             for (int s = 0; s < g->cell_nnbr[cell]; s++)
                 density_range(g, c, i, xi, g->cell_start[nbr[s]], g->cell_start[nbr[s] + 1],
-                              dim);
+                              &si, dim);
+            density_flush(c, i, &si, dim);
         }
     }
+    shared->min_r2 = local.min_r2;      /* what the pass changes besides arrays */
+    shared->min_i = local.min_i;
+    shared->min_j = local.min_j;
+    shared->list_failed = local.list_failed;
 }
 
 #define DEFINE_DENSITY_PASS(NAME, DIM)                                           \
@@ -588,22 +655,36 @@ DEFINE_DENSITY_PASS(density_cells_1, 1)
 DEFINE_DENSITY_PASS(density_cells_2, 2)
 DEFINE_DENSITY_PASS(density_cells_3, 3)
 
-#define DEFINE_LIST_PASS(NAME, PAIR)                                             \
-    static void NAME(pass_ctx *c, const pair_list *l)                            \
+/* A list pass: runs of pairs sharing i (the density pass records each
+ * particle's pairs in a row), i's sums flushed once per run.  (A private
+ * context copy, as in density_cells: these passes change nothing in it but
+ * arrays it points to.) */
+#define DEFINE_LIST_PASS(NAME, PAIR, FLUSH, DIM)                                 \
+    static void NAME(pass_ctx *shared, const pair_list *l)                       \
     {                                                                            \
+        pass_ctx local = *shared, *c = &local;                                   \
         const uint32_t *ij = l->ij;                                              \
-        for (size_t k = 0, n = l->n; k < n; k++)                                 \
-            PAIR(c, ij[2 * k], ij[2 * k + 1]);                                   \
+        const size_t n = l->n;                                                   \
+        size_t k = 0;                                                            \
+        while (k < n) {                                                          \
+            const size_t i = ij[2 * k];                                          \
+            i_sums si = {0};                                                     \
+            do {                                                                 \
+                PAIR(c, i, ij[2 * k + 1], &si);                                  \
+                k++;                                                             \
+            } while (k < n && ij[2 * k] == i);                                   \
+            FLUSH(c, i, &si, DIM);                                               \
+        }                                                                        \
     }
-DEFINE_LIST_PASS(gradient_list_1, gradient_pair_1)
-DEFINE_LIST_PASS(gradient_list_2, gradient_pair_2)
-DEFINE_LIST_PASS(gradient_list_3, gradient_pair_3)
-DEFINE_LIST_PASS(force_list_1, force_pair_1)
-DEFINE_LIST_PASS(force_list_2, force_pair_2)
-DEFINE_LIST_PASS(force_list_3, force_pair_3)
-DEFINE_LIST_PASS(force_far_list_1, force_far_pair_1)
-DEFINE_LIST_PASS(force_far_list_2, force_far_pair_2)
-DEFINE_LIST_PASS(force_far_list_3, force_far_pair_3)
+DEFINE_LIST_PASS(gradient_list_1, gradient_pair_1, gradient_flush, 1)
+DEFINE_LIST_PASS(gradient_list_2, gradient_pair_2, gradient_flush, 2)
+DEFINE_LIST_PASS(gradient_list_3, gradient_pair_3, gradient_flush, 3)
+DEFINE_LIST_PASS(force_list_1, force_pair_1, force_flush, 1)
+DEFINE_LIST_PASS(force_list_2, force_pair_2, force_flush, 2)
+DEFINE_LIST_PASS(force_list_3, force_pair_3, force_flush, 3)
+DEFINE_LIST_PASS(force_far_list_1, force_far_pair_1, force_flush, 1)
+DEFINE_LIST_PASS(force_far_list_2, force_far_pair_2, force_flush, 2)
+DEFINE_LIST_PASS(force_far_list_3, force_far_pair_3, force_flush, 3)
 
 typedef void (*list_pass)(pass_ctx *, const pair_list *);
 typedef void (*cell_range_pass)(const neighbour_grid *, pass_ctx *, size_t, size_t);
@@ -800,8 +881,10 @@ int rates_compute(sph_sim *sim)
     if (c.two_step)
         for (int d = 0; d < dim; d++)
             halos_copy(sim, pa->q[d]);
-    if (c.cohesive)
+    if (c.cohesive) {
         halos_copy(sim, pa->pc);
+        halos_copy(sim, pa->pcr);
+    }
     if (c.as_eps > 0)
         halos_copy(sim, pa->R);
     if (c.av)

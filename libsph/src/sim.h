@@ -69,6 +69,9 @@ typedef struct particle_arrays {
     double *wsum;                /* normalised summation denominator       */
     double *R;                   /* artificial stress eps |p|/rho^2 (p < 0) */
     double *nnb;                 /* short-range neighbour count            */
+    double *pcr;                 /* p_coh / rhoH^2: the cohesive force of a
+                                    pair is (pcr_a + pcr_b) grad W_H, so the
+                                    divisions are done once per particle    */
     int64_t *id;                 /* order of addition                      */
 } particle_arrays;
 
@@ -81,6 +84,10 @@ typedef struct particle_arrays {
 typedef struct pair_list {
     uint32_t *ij;                /* i0, j0, i1, j1, ...                    */
     size_t n, cap;               /* pairs held, capacity in pairs          */
+    /* one cache line per list: threads push to neighbouring lists of the
+     * array at once, and a shared line would bounce between cores on
+     * every push (false sharing: 2 threads were 1.2x, not 1.9x) */
+    char pad[64 - sizeof(uint32_t *) - 2 * sizeof(size_t)];
 } pair_list;
 
 /* A copy of the integrated state, to restore the last good step. */
