@@ -5,7 +5,7 @@
     sph list                 cases, kernels, equations of state, fields
     sph info SNAPSHOT        what a snapshot holds
     sph plot RUN_DIR         redraw a run's PNGs
-    sph report [--quick] [--out DIR] [--work DIR] [--only NAME ...]
+    sph report [--quick] [--out DIR] [--work DIR] [--only NAME[,NAME..] ...]
                              run every validation, write DIR/README.md
 
 Exit status: 0 done, 1 error (the message names the cause), 2 bad usage,
@@ -63,8 +63,10 @@ def build_parser():
                     help="report folder (default report)")
     rp.add_argument("--work", metavar="DIR",
                     help="folder for the validations' runs (default runs/report)")
-    rp.add_argument("--only", action="append", metavar="NAME",
-                    help="run only this validation (repeatable; see pysph_front/validation)")
+    rp.add_argument("--only", action="append", metavar="NAME[,NAME..]",
+                    help="run only these validations (repeatable or comma-separated; see "
+                         "pysph_front/validation) and update the report of the same mode "
+                         "in --out: the other sections are kept")
     return p
 
 

@@ -1,6 +1,6 @@
 """The validation report: run every validation, write report/README.md.
 
-    sph report [--quick] [--out report] [--work runs/report] [--only NAME ...]
+    sph report [--quick] [--out report] [--work runs/report] [--only NAME[,NAME..] ...]
     python -m pysph_front report --quick
 
 Each module of pysph_front.validation (found by ``discover()``) runs its
@@ -18,6 +18,14 @@ figures, text).  The report folder gets
 A validation that raises does not stop the report: its section says what
 failed and its row reads "failed", so a broken case is visible, not hidden.
 Run outputs (snapshots) stay in WORK, which is not part of the report.
+
+``--only NAME[,NAME..]`` runs the named validations and updates the report
+already in the folder when it is of the same mode (its results.json): the
+other validations keep their sections, rows, texts and figures, the README
+and results.json are written again with every section in report order, and
+the header counts and the total run time (the sum of the sections' times)
+cover them all.  Without such a report (none, or the other mode) only the
+named sections are written, as without --only.
 """
 import dataclasses
 import json
@@ -124,8 +132,9 @@ def command_line(mode, out, only=None):
     cmd = "sph report" + (" --quick" if mode == "quick" else "")
     if str(out) != "report":
         cmd += f" --out {out}"
-    for name in only or []:
-        cmd += f" --only {name}"
+    names = split_only(only)
+    if names:
+        cmd += f" --only {','.join(names)}"
     return cmd
 
 
@@ -188,37 +197,116 @@ def _anchor(title):
     return keep.replace(" ", "-")
 
 
+def split_only(only):
+    """The module names of --only values: repeated options and/or commas
+    ("laplace,collision"), in the order given, without duplicates."""
+    names = []
+    for item in ([only] if isinstance(only, str) else only or []):
+        for name in str(item).split(","):
+            name = name.strip()
+            if name and name not in names:
+                names.append(name)
+    return names
+
+
+def readme_texts(text):
+    """The section texts of a README.md that render() wrote: {module name:
+    text}, the text between a section's "*Module ...*" line and its figure
+    links (for a results.json written before it held the texts)."""
+    import re
+    marks = list(re.finditer(r"^## .*\n\n\*Module `pysph_front\.validation\.(\w+)`, "
+                             r"[^\n]*\*$", text, re.M))
+    texts = {}
+    for k, m in enumerate(marks):
+        end = marks[k + 1].start() if k + 1 < len(marks) else len(text)
+        lines = text[m.end():end].strip().split("\n")
+        while lines and (not lines[-1].strip()
+                         or re.fullmatch(r"!\[([^\]]*)\]\(\1\)", lines[-1].strip())):
+            lines.pop()
+        texts[m.group(1)] = "\n".join(lines).strip()
+    return texts
+
+
+def previous_sections(out, mode):
+    """The sections of the report already in ``out`` when it is of this mode:
+    {name: (title, Result, seconds, figure names)} read from its
+    results.json (a section's text from its README.md where results.json
+    has none); None when there is none, it is unreadable or of the other
+    mode."""
+    try:
+        data = json.loads((pathlib.Path(out) / "results.json").read_text())
+        if data.get("mode") != mode:
+            return None
+        try:
+            old_texts = readme_texts((pathlib.Path(out) / "README.md").read_text())
+        except OSError:
+            old_texts = {}
+        sections = {}
+        for v in data["validations"]:
+            rows = [_normalised(Row(**r)) for r in v["rows"]]
+            secs = float(v.get("seconds") or 0.0)
+            text = v["text"] if "text" in v else old_texts.get(v["name"], "")
+            res = Result(rows=rows, text=text or "", seconds=secs)
+            sections[v["name"]] = (v.get("title", v["name"]), res, secs,
+                                   [str(f) for f in v.get("figures", [])])
+        return sections
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
 def write_report(mode="full", out="report", work=None, only=None, modules=None, log=print):
     """Run the validations and write the report folder.  Returns the path of
     README.md.  modules: the validation modules (default: discover());
-    only: restrict to these module names."""
+    only: restrict to these module names (a list; an entry may hold several
+    names separated by commas).  With ``only`` and a report of the same mode
+    in ``out`` that report is updated: the other validations' sections are
+    kept (read from its results.json, their figures left in place) and the
+    whole report is written again in report order."""
     out = pathlib.Path(out)
     work = pathlib.Path(work) if work is not None else pathlib.Path("runs") / "report"
     mods = list(discover() if modules is None else modules)
+    only = split_only(only)
+    previous = None
     if only:
-        unknown = set(only) - {module_name(m) for m in mods}
+        unknown = [n for n in only if n not in {module_name(m) for m in mods}]
         if unknown:
             raise UnknownValidation(f"no validation named {', '.join(sorted(unknown))}; "
                              f"validations: {', '.join(module_name(m) for m in mods)}")
-        mods = [m for m in mods if module_name(m) in only]
+        previous = previous_sections(out, mode)
     out.mkdir(parents=True, exist_ok=True)
-    for old in out.glob("*.png"):       # figures of an earlier report
-        old.unlink()
+    # the sections of an updated report that stay, and their figures
+    kept = {} if previous is None else {
+        module_name(m): previous[module_name(m)] for m in mods
+        if module_name(m) not in only and module_name(m) in previous}
+    keep_figs = {f for _, _, _, figs in kept.values() for f in figs}
+    for old in out.glob("*.png"):       # figures of an earlier report (or run again)
+        if old.name not in keep_figs:
+            old.unlink()
     t0 = time.perf_counter()
     sections = []
     for mod in mods:
-        res, secs = run_validation(mod, mode, work, log)
         name = module_name(mod)
-        figs = copy_figures(name, res, out)
         title = getattr(mod, "TITLE", name)
+        if name in kept:
+            _, res, secs, figs = kept[name]
+            sections.append((name, title, res, secs,
+                             [f for f in figs if (out / f).is_file()]))
+            continue
+        if only and name not in only:
+            continue
+        res, secs = run_validation(mod, mode, work, log)
+        figs = copy_figures(name, res, out)
         sections.append((name, title, res, res.seconds or secs, figs))
     total = time.perf_counter() - t0
+    if kept:                            # an update: the time of every section
+        total = sum(s for _, _, _, s, _ in sections)
     try:
         import pysph_front
         version = pysph_front.__version__
     except Exception:  # the report tool itself needs no compiled libsph
         version = ""
-    command = command_line(mode, out, only)
+    # an updated report holds every section: the command without --only makes it
+    command = command_line(mode, out, None if kept else only)
     readme = out / "README.md"
     readme.write_text(render(sections, mode, command, total, version))
     results = {"mode": mode, "command": command, "total_seconds": total,
@@ -227,8 +315,12 @@ def write_report(mode="full", out="report", work=None, only=None, modules=None, 
                                 "rows": [dataclasses.asdict(r) for r in res.rows],
                                 "text": res.text}
                                for n, t, res, s, f in sections]}
+    if kept:
+        results["updated"] = [n for n, *_ in sections if n not in kept]
     (out / "results.json").write_text(json.dumps(results, indent=2, default=str) + "\n")
-    log(f"sph report: {readme} ({len(mods)} validation(s), {_fmt_seconds(total)})")
+    log(f"sph report: {readme} ({len(sections) - len(kept)} validation(s) run"
+        + (f", {len(kept)} kept from the earlier report" if kept else "")
+        + f", {_fmt_seconds(total)})")
     return readme
 
 

@@ -90,25 +90,41 @@ def formed_drop(case, n, t_form, cache=None, **overrides):
     temperatures, t_form), so the Laplace and oscillation validations form
     each drop once and a changed case never reuses a stale drop.  Returns
     (sim, seconds, path or None); the caller closes sim."""
+    t0 = time.perf_counter()
+    sim = load_case(case, **{"particles.n": [int(n)] * _case_dim(case)}, **overrides)
+    try:
+        sim.set_field("velocity", np.zeros((sim.n, sim.dim)))
+    except BaseException:
+        sim.close()
+        raise
+    sim, path = run_cached(sim, f"n{n}", t_form, cache)
+    return sim, time.perf_counter() - t0, path
+
+
+def run_cached(sim, tag, t_form, cache=None):
+    """Run ``sim`` (set up; initialised or not) to t_form, or read the state
+    it reaches there from the snapshot in ``cache`` (a folder or None) named
+    ``formed_<dim>d_<tag>_<hash>.h5``, the hash over every libsph parameter
+    and option, the positions, masses and temperatures and t_form (written
+    after a run).  Closes ``sim`` on failure or when the cache has the
+    state; returns (the simulation at t_form, path or None)."""
     import hashlib
     import json
     import pathlib
     from ..simulation import Simulation
-    t0 = time.perf_counter()
-    sim = load_case(case, **{"particles.n": [int(n)] * _case_dim(case)}, **overrides)
     path = None
     try:
-        sim.set_field("velocity", np.zeros((sim.n, sim.dim)))
         if cache is not None:
             h = hashlib.sha1(json.dumps(sim.params(), sort_keys=True, default=str).encode())
             for f in ("position", "mass", "temperature"):
                 h.update(np.ascontiguousarray(sim.field(f)).tobytes())
             h.update(f"{t_form:.9g}".encode())
-            path = pathlib.Path(cache) / f"formed_{sim.dim}d_n{n}_{h.hexdigest()[:12]}.h5"
+            path = pathlib.Path(cache) / f"formed_{sim.dim}d_{tag}_{h.hexdigest()[:12]}.h5"
             if path.is_file():
                 sim.close()
-                return Simulation.read(path), time.perf_counter() - t0, path
-        sim.init()
+                return Simulation.read(path), path
+        if not sim.initialised:
+            sim.init()
         sim.run_until(t_form - 1e-9)
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -116,7 +132,7 @@ def formed_drop(case, n, t_form, cache=None, **overrides):
     except BaseException:
         sim.close()
         raise
-    return sim, time.perf_counter() - t0, path
+    return sim, path
 
 
 def _case_dim(case):

@@ -21,8 +21,12 @@ early once its drops have been farther apart than the cohesive support
 count cannot change any more.
 
 We = rho D U^2 / sigma, Re = rho D U / eta with rho the relaxed drop's bulk
-density, D twice its radius from area; sigma from the Laplace validation
-when it offers one (``laplace.SIGMA_2D``), else CASES.md's 1.96 +- 0.21.
+density, D twice its radius from area; sigma the Laplace validation's
+measurement at the collision settings (static drops made as these are:
+T = 0.3, temperature_density = long; ``laplace.measure_collision``), from
+its result file when the report ran it before this one, else its full
+report's value ``laplace.SIGMA_2D_COLLISION``; CASES.md's 1.96 +- 0.21
+(T = 0.2, short) only when neither is at hand.
 
 quick: the two cases as their files say, plus the off-centre geometry at
 the head-on speed (same B, low We: coalescence).  full: also the head-on
@@ -52,6 +56,9 @@ HEADON, OFFCENTER = "collision_headon", "collision_offcenter"
 #: CASES.md's 2D surface tension (Laplace fit over R = 8-16, default
 #: temperature_density, T = 0.2), used until the Laplace validation offers one
 SIGMA_CASES = (1.96, 0.21)
+#: how surface_tension names a sigma measured at the collision settings
+SIGMA_MEASURED = ("the Laplace validation at the collision settings (T = 0.3, "
+                  "temperature_density = long)")
 #: relaxation of the single drop: scaling thermostat to the case T
 RELAX_T = 30.0
 RELAX_TAU = 1.0
@@ -70,36 +77,49 @@ TOL_E = 1e-3
 # ---- sigma --------------------------------------------------------------------
 
 def surface_tension(mode=None, out_dir=None):
-    """(sigma, error, source) for the 2D drops.  The Laplace validation's
-    measured value when it is at hand: its result file of the same report
-    (out_dir/../laplace/, written when the report ran it before this one)
-    or a constant laplace.SIGMA_2D (value or (value, error)); else
-    CASES.md's.  Never starts a Laplace measurement itself."""
+    """(sigma, error, source) for the 2D drops at the collision settings.
+    The Laplace validation's measurement at those settings: its result file
+    of the same report (out_dir/../laplace/, entry laplace.COLLISION_KEY,
+    written when the report ran it before this one) or, without one, the
+    full report's value laplace.SIGMA_2D_COLLISION; else CASES.md's (other
+    settings: see measured_at_settings).  Never starts a Laplace measurement
+    itself."""
     try:
         from . import laplace
     except Exception:            # absent, or broken while it is being written
         laplace = None
+    key = getattr(laplace, "COLLISION_KEY", "2_collision")
     if out_dir is not None and mode is not None:
         name = getattr(laplace, "RESULT_FILE", "laplace_{mode}.json").format(mode=mode)
         f = pathlib.Path(out_dir).parent / "laplace" / name
         try:
-            fit = json.loads(f.read_text())["2"]["fit"]
+            entry = json.loads(f.read_text())[key]
+            fit = entry["fit"]
             sig, err = float(fit["sigma"]), float(fit["sigma_err"])
+            R = [p["R"] for p in entry.get("points", [])]
+            span = f", R = {min(R):.1f}-{max(R):.1f}" if R else ""
+            chi2 = f", χ²/dof = {float(fit['chi2_red']):.2g}" if "chi2_red" in fit else ""
             if math.isfinite(sig) and sig > 0:
-                return sig, err, f"the Laplace validation ({f.name}, 2D fit)"
+                return sig, err, f"{SIGMA_MEASURED} ({f.name}{span}{chi2})"
         except (OSError, KeyError, TypeError, ValueError):
             pass
-    value = getattr(laplace, "SIGMA_2D", None) if laplace is not None else None
+    value = getattr(laplace, "SIGMA_2D_COLLISION", None) if laplace is not None else None
     if value is not None:
         try:
-            sig, err = (value if isinstance(value, (tuple, list)) else (value, float("nan")))
+            sig, err = (value if isinstance(value, (tuple, list)) else (value, float("nan")))[:2]
             sig, err = float(sig), float(err)
             if math.isfinite(sig) and sig > 0:
-                return sig, err, "pysph_front.validation.laplace.SIGMA_2D"
+                return sig, err, (f"{SIGMA_MEASURED} (the full report's value, "
+                                  "laplace.SIGMA_2D_COLLISION)")
         except (TypeError, ValueError):
             pass
     return SIGMA_CASES[0], SIGMA_CASES[1], ("CASES.md (Laplace fit over R = 8-16, default "
                                             "temperature_density, T = 0.2)")
+
+
+def measured_at_settings(source):
+    """Whether surface_tension's sigma was measured at the collision settings."""
+    return str(source).startswith(SIGMA_MEASURED)
 
 
 # ---- set-up -------------------------------------------------------------------
@@ -131,17 +151,31 @@ def case_spec(name, **overrides):
                 "lattice_labels": np.repeat([0, 1], n // 2)}
 
 
+def relaxing_simulation(spec):
+    """The Simulation that relaxes one drop of the case: a lattice disc of
+    the case's radius, dx and lattice with the case's physics and a scaling
+    thermostat to the case temperature (tau = RELAX_TAU), initialised at
+    t = 0 (the caller runs and closes it).  The Laplace validation's drops
+    at the collision settings are made by it too."""
+    pos = shapes.ball(spec["dim"], spec["radius"], spec["dx"], spec["lattice"])
+    phys = {**spec["physics"], "thermostat": "scaling", "thermostat_T": spec["temperature"],
+            "thermostat_tau": RELAX_TAU, "thermostat_every": 1}
+    sim = Simulation(spec["dim"], kernel=spec["kernel"], eos=spec["eos"], **phys)
+    try:
+        sim.add_particles(pos, mass=spec["mass"], temperature=spec["temperature"])
+        sim.init()
+    except BaseException:
+        sim.close()
+        raise
+    return sim
+
+
 def relax_drop(spec):
     """One drop of the case relaxed with a scaling thermostat: dict with
     pos, vel, T (per particle), radius (from area), rho (bulk density),
     n, T_mean, seconds."""
     t0 = time.perf_counter()
-    pos = shapes.ball(spec["dim"], spec["radius"], spec["dx"], spec["lattice"])
-    phys = {**spec["physics"], "thermostat": "scaling", "thermostat_T": spec["temperature"],
-            "thermostat_tau": RELAX_TAU, "thermostat_every": 1}
-    with Simulation(spec["dim"], kernel=spec["kernel"], eos=spec["eos"], **phys) as sim:
-        sim.add_particles(pos, mass=spec["mass"], temperature=spec["temperature"])
-        sim.init()
+    with relaxing_simulation(spec) as sim:
         sim.run_until(RELAX_T)
         x, v, T = sim.field("position"), sim.field("velocity"), sim.field("temperature")
         m = analysis.drop_metrics(x, sim.field("mass"), sim.field("density"))
@@ -336,7 +370,9 @@ def _fmt(x, d=3):
 
 def rows_of(result):
     sig, sig_err, source = result["sigma"]
-    rows = [Row("collision", "surface tension used for We", "measured (Laplace law)",
+    at = measured_at_settings(source)
+    rows = [Row("collision", "surface tension used for We",
+                "measured (Laplace law" + (" at the collision settings)" if at else ")"),
                 f"{sig:.3g} +- {sig_err:.2g}", f"from {source}; We uncertain by "
                 f"{100 * sig_err / sig:.0f}%", True)]
     for run in result["runs"]:
@@ -469,13 +505,18 @@ def text_of(result, mode):
         f"+-U/2 from a gap of {spec['gap']:g} (beyond the cohesive range), "
         f"thermostat off: {phys}.",
         "",
-        f"We = rho D U^2 / sigma with sigma = {sig:.3g} +- {sig_err:.2g} from {source}.  "
-        "Caveat: that sigma belongs to the default temperature_density = short at T = 0.2; "
-        "our collisions run with temperature_density = long at T = 0.3 (CASES.md: the long "
-        "variant raised the slab sigma from 2.05 to 2.46 in an independent implementation, "
-        "and sigma falls with T), so our We may be off by some 20% either way (every We by "
-        "the same factor); the verdicts do not depend on it: the coalescing and separating "
-        "runs are further apart in We than that (see the threshold below).",
+        f"We = rho D U^2 / sigma with sigma = {sig:.3g} +- {sig_err:.2g} from {source}"
+        + (": static drops made as these drops are (the case's lattice discs relaxed alone "
+           "with its physics and this relaxation's thermostat) at several radii, sigma the "
+           "slope of their pressure jump (pair-force virial) against 1/R (see the Laplace "
+           f"section).  Its uncertainty scales every We by the same factor "
+           f"({100 * sig_err / sig:.0f}%), which moves no verdict: the coalescing and "
+           "separating runs are further apart in We than that (see the threshold below)."
+           if measured_at_settings(source) else
+           ".  Caveat: that sigma belongs to the default temperature_density = short at "
+           "T = 0.2; these collisions run with temperature_density = long at T = 0.3, so "
+           "every We may be off by the same factor (the Laplace validation measures sigma "
+           "at the collision settings: run it first in the same report)."),
         "",
         f"The outcome: drops = connected components of at least {MIN_DROP} particles (link "
         "1.5 x the median nearest-neighbour distance, CASES.md); smaller pieces are "

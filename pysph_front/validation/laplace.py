@@ -17,6 +17,14 @@ CASES.md's reference (an independent implementation of METHOD.md with the
 drop2d parameters): 2D sigma = 1.96 +- 0.21 over R = 8-16; drops with R
 below about 1.5 x the cohesive support 2H do not follow 1/R.  The radii here
 start at that bound (1.5 x 2H = 6).
+
+At the collision settings (``measure_collision``): the surface tension the
+collision validation's Weber numbers use.  The drops are made as the
+collision drops are (validation.collision.relaxing_simulation: lattice discs
+of the collision case at its dx, its physics - T = 0.3, temperature_density
+= long, eta = 0.5 - and the scaling thermostat of its drop relaxation,
+tau = 1) at several radii, relaxed longer than the collision's t = 30, then
+sampled and fitted as above.
 """
 import json
 import math
@@ -28,7 +36,7 @@ import numpy as np
 from .. import analysis_surface as asf
 from ..errors import SphError
 from . import Result, Row
-from ._surface import figure, formed_drop, g, pm, sample_static
+from ._surface import figure, formed_drop, g, pm, run_cached, sample_static
 
 TITLE = "Laplace law: the pressure jump of static drops against 1/R, and sigma"
 ORDER = 40
@@ -58,6 +66,67 @@ CHI2_MAX = 3.0
 
 RESULT_FILE = "laplace_{mode}.json"
 
+#: the drops at the collision settings: the collision case whose drops they
+#: are, the lattice-disc radii per mode (the collision drops: 8 and 6), the
+#: relaxation (the collision relaxes for 30), averaging window and samples
+COLLISION_CASE = "collision_headon"
+COLLISION_RADII = {"quick": (6.0, 8.0, 11.0),
+                   "full": (6.0, 8.0, 10.0, 12.0, 14.0, 17.0, 20.0)}
+COLLISION_T_FORM = {"quick": 30.0, "full": 100.0}
+COLLISION_T_AVERAGE = {"quick": 10.0, "full": 30.0}
+COLLISION_SAMPLES = {"quick": 6, "full": 16}
+#: their entry in the result file (next to the dimensions' "2", "3")
+COLLISION_KEY = "2_collision"
+#: the row label of those drops
+COLLISION_LABEL = "laplace2d at the collision settings (T = 0.3, long)"
+#: sigma (value, error) measured so in the full report: what the collision
+#: validation uses when the report has not run this validation first
+SIGMA_2D_COLLISION = (1.846, 0.038)      # report/ (full): R = 6.0-20.2, 7 drops
+
+
+def sample_drops(label, sizes, make, t_avg, samples, log=None):
+    """Make a drop per size (``make(size)``: the formed simulation), sample
+    its bulk state over t_avg and close it: (points, failed).  A drop that
+    fails to form (SphError) is recorded in failed, not raised: the others
+    stand.  Each point carries its size as "block"."""
+    points, failed = [], []
+    for n in sizes:
+        t1 = time.perf_counter()
+        try:
+            sim = make(n)
+        except SphError as exc:
+            failed.append({"block": n, "error": str(exc)})
+            continue
+        try:
+            st, _ = sample_static(sim, t_avg, samples)
+        finally:
+            sim.close()
+        st.update(block=n, seconds=time.perf_counter() - t1)
+        points.append(st)
+        if log:
+            log(f"{label} {n:g}: R = {st['R']:.3f}, dp = {st['dp']:.4f} "
+                f"+- {st['dp_err']:.4f} (EOS field {st['dp_eos']:.4f}), "
+                f"{st['seconds']:.0f} s")
+    return points, failed
+
+
+def fit_points(points, dim, ref_rmax=None):
+    """The Laplace fits of sampled drops: (fit of the mechanical dp, fit of
+    the EOS field's dp, fit of the mechanical dp over R <= ref_rmax or
+    None), JSON-ready."""
+    R = np.array([p["R"] for p in points])
+    fit = asf.laplace_fit(R, [p["dp"] for p in points], [p["dp_err"] for p in points], dim)
+    fit_ref = None
+    if ref_rmax is not None:
+        ref = R <= ref_rmax
+        if np.count_nonzero(ref) >= 3 and np.count_nonzero(ref) < R.size:
+            fit_ref = _clean(asf.laplace_fit(R[ref], [p["dp"] for p, k in zip(points, ref) if k],
+                                             [p["dp_err"] for p, k in zip(points, ref) if k], dim))
+    eos_err = [p["dp_eos_err"] if math.isfinite(p["dp_eos_err"]) and p["dp_eos_err"] > 0
+               else 1e-3 for p in points]
+    fit_eos = asf.laplace_fit(R, [p["dp_eos"] for p in points], eos_err, dim)
+    return _clean(fit), _clean(fit_eos), fit_ref
+
 
 def measure(mode, dims=(2, 3), cache=None, log=None):
     """Form the static drops of ``mode`` (cached in ``cache``), sample and
@@ -65,41 +134,54 @@ def measure(mode, dims=(2, 3), cache=None, log=None):
     out = {}
     for dim in dims:
         t_form, t_avg, samples = T_FORM[mode][dim], T_AVERAGE[mode][dim], SAMPLES[mode][dim]
-        points = []
         t0 = time.perf_counter()
-        failed = []
-        for n in BLOCKS[mode][dim]:
-            t1 = time.perf_counter()
-            try:
-                sim, _, _ = formed_drop(CASES[dim], n, t_form, cache=cache)
-            except SphError as exc:          # recorded, not raised: the others stand
-                failed.append({"block": n, "error": str(exc)})
-                continue
-            try:
-                st, _ = sample_static(sim, t_avg, samples)
-            finally:
-                sim.close()
-            st.update(block=n, seconds=time.perf_counter() - t1)
-            points.append(st)
-            if log:
-                log(f"laplace{dim}d n = {n}: R = {st['R']:.3f}, dp = {st['dp']:.4f} "
-                    f"+- {st['dp_err']:.4f} (EOS field {st['dp_eos']:.4f}), "
-                    f"{st['seconds']:.0f} s")
-        R = np.array([p["R"] for p in points])
-        fit = asf.laplace_fit(R, [p["dp"] for p in points], [p["dp_err"] for p in points], dim)
-        ref = R <= REF_RMAX
-        fit_ref = None
-        if dim == 2 and np.count_nonzero(ref) >= 3 and np.count_nonzero(ref) < R.size:
-            fit_ref = _clean(asf.laplace_fit(R[ref], [p["dp"] for p, k in zip(points, ref) if k],
-                                             [p["dp_err"] for p, k in zip(points, ref) if k], dim))
-        eos_err = [p["dp_eos_err"] if math.isfinite(p["dp_eos_err"]) and p["dp_eos_err"] > 0
-                   else 1e-3 for p in points]
-        fit_eos = asf.laplace_fit(R, [p["dp_eos"] for p in points], eos_err, dim)
-        out[dim] = {"points": points, "fit": _clean(fit), "fit_eos": _clean(fit_eos),
+        points, failed = sample_drops(
+            f"laplace{dim}d n =", BLOCKS[mode][dim],
+            lambda n: formed_drop(CASES[dim], n, t_form, cache=cache)[0], t_avg, samples, log)
+        fit, fit_eos, fit_ref = fit_points(points, dim, REF_RMAX if dim == 2 else None)
+        out[dim] = {"points": points, "fit": fit, "fit_eos": fit_eos,
                     "fit_ref_range": fit_ref, "failed": failed,
                     "seconds": time.perf_counter() - t0,
                     "times": {"t_form": t_form, "t_average": t_avg, "samples": samples}}
     return out
+
+
+def collision_drop(radius, t_form, cache=None):
+    """A drop of the collision case (COLLISION_CASE) with lattice-disc radius
+    ``radius``, made as the collision validation makes its drops
+    (collision.relaxing_simulation) and relaxed to t_form (cached in
+    ``cache``): the simulation (the caller closes it)."""
+    from . import collision
+    spec = collision.case_spec(COLLISION_CASE, **{"particles.radius": float(radius)})
+    sim = collision.relaxing_simulation(spec)
+    return run_cached(sim, f"collision_r{radius:g}", t_form, cache)[0]
+
+
+def collision_settings():
+    """The physics of the drops at the collision settings: dict (the
+    relaxation's thermostat included)."""
+    from . import collision
+    spec = collision.case_spec(COLLISION_CASE)
+    return {**spec["physics"], "thermostat": "scaling", "thermostat_T": spec["temperature"],
+            "thermostat_tau": collision.RELAX_TAU, "dx": spec["dx"],
+            "lattice": spec["lattice"], "temperature": spec["temperature"],
+            "kernel": spec["kernel"], "case": COLLISION_CASE}
+
+
+def measure_collision(mode, cache=None, log=None):
+    """The 2D drops at the collision settings (COLLISION_RADII of the mode),
+    sampled and fitted: dict(points, fit, fit_eos, failed, seconds, times,
+    settings) (JSON-ready)."""
+    t_form, t_avg = COLLISION_T_FORM[mode], COLLISION_T_AVERAGE[mode]
+    samples = COLLISION_SAMPLES[mode]
+    t0 = time.perf_counter()
+    points, failed = sample_drops("laplace2d (collision settings) disc R =",
+                                  COLLISION_RADII[mode],
+                                  lambda r: collision_drop(r, t_form, cache), t_avg, samples, log)
+    fit, fit_eos = fit_points(points, 2)[:2] if len(points) >= 3 else (None, None)
+    return {"points": points, "fit": fit, "fit_eos": fit_eos, "failed": failed,
+            "seconds": time.perf_counter() - t0, "settings": collision_settings(),
+            "times": {"t_form": t_form, "t_average": t_avg, "samples": samples}}
 
 
 def _clean(fit):
@@ -122,19 +204,30 @@ def sigma_for(dim, mode, out_dir=None, cache=None, log=None):
     return res[dim]["fit"], res[dim]["points"], f"the Laplace fit ({mode}, run here)"
 
 
-def _figure(path, res):
+def _figure(path, res, coll=None):
     fig = figure(5.0 * len(res), 4.2)
     axes = fig.subplots(1, len(res), squeeze=False)[0]
     for ax, (dim, r) in zip(axes, sorted(res.items())):
         pts, fit, fe = r["points"], r["fit"], r["fit_eos"]
         x = 1 / np.array([p["R"] for p in pts])
         k = dim - 1
-        ax.errorbar(x, [p["dp"] for p in pts], [p["dp_err"] for p in pts], fmt="o", color="C0",
-                    label="mechanical (pair-force virial)")
+        if dim == 2 and coll and coll["fit"]:
+            cp, cf = coll["points"], coll["fit"]
+            cx = 1 / np.array([p["R"] for p in cp])
+            ax.errorbar(cx, [p["dp"] for p in cp], [p["dp_err"] for p in cp], fmt="D",
+                        color="C2", ms=4, label="mechanical, collision settings "
+                                                "(T = 0.3, long; relaxed lattice discs)")
+            xc = np.linspace(0, max(x.max(), cx.max()) * 1.1, 50)
+            ax.plot(xc, cf["p0"] + cf["sigma"] * xc, color="C2",
+                    label=f"fit: σ = {pm(cf['sigma'], cf['sigma_err'])}")
+            x = np.concatenate([x, cx])
+        xd = 1 / np.array([p["R"] for p in pts])
+        ax.errorbar(xd, [p["dp"] for p in pts], [p["dp_err"] for p in pts], fmt="o", color="C0",
+                    label="mechanical (pair-force virial)" + (", T = 0.2" if dim == 2 else ""))
         xx = np.linspace(0, x.max() * 1.1, 50)
         ax.plot(xx, fit["p0"] + k * fit["sigma"] * xx, color="C0",
                 label=f"fit: σ = {pm(fit['sigma'], fit['sigma_err'])}")
-        ax.plot(x, [p["dp_eos"] - fe["p0"] for p in pts], "s", mfc="none", color="C1",
+        ax.plot(xd, [p["dp_eos"] - fe["p0"] for p in pts], "s", mfc="none", color="C1",
                 label=f"EOS pressure field − p0 ({g(fe['p0'], 3)}): σ = "
                       f"{pm(fe['sigma'], fe['sigma_err'])}")
         ax.plot(xx, k * fe["sigma"] * xx, "--", color="C1", lw=0.8)
@@ -197,6 +290,73 @@ def rows_for(dim, r):
     return rows
 
 
+def collision_rows(c, ref=None):
+    """The rows of the drops at the collision settings (measure_collision's
+    dict); ref: the T = 0.2 2D fit, for comparison."""
+    fit = c["fit"]
+    R = [p["R"] for p in c["points"]]
+    if fit is None:
+        return [Row(COLLISION_LABEL, "surface tension σ (slope of the mechanical dp vs 1/R)",
+                    "dp = p0 + σ/R", f"{len(R)} drop(s) formed", "fewer than 3 radii: no fit",
+                    ok=False)]
+    span = f"R = {min(R):.1f}-{max(R):.1f}, {len(R)} drops"
+    linear = fit["chi2_red"] <= CHI2_MAX and fit["sigma"] > 0
+    err = (f"relative uncertainty {fit['sigma_err'] / abs(fit['sigma']):.0%}"
+           if fit["sigma"] else "nan")
+    if ref is not None and fit["sigma"] > 0:
+        err += f"; {(fit['sigma'] - ref['sigma']) / ref['sigma']:+.0%} against T = 0.2, short"
+    return [Row(COLLISION_LABEL, "surface tension σ for the collisions' We (slope of the "
+                f"mechanical dp vs 1/R; relaxed lattice discs, {span})", "dp = p0 + σ/R",
+                pm(fit["sigma"], fit["sigma_err"]) + f", p0 = {pm(fit['p0'], fit['p0_err'])}",
+                err, ok=fit["sigma"] > 0),
+            Row(COLLISION_LABEL, "linearity of dp in 1/R", "straight line within the errors",
+                f"χ²/dof = {g(fit['chi2_red'], 3)}, R² = {g(fit['r2'], 4)}",
+                f"χ²/dof ≤ {CHI2_MAX:g}: {'yes' if linear else 'no'}", ok=linear)]
+
+
+def _collision_text(mode, c):
+    st = c["settings"]
+    fit = c["fit"] or {"sigma": math.nan, "sigma_err": math.nan, "p0": math.nan,
+                       "p0_err": math.nan, "chi2_red": math.nan}
+    lines = [
+        f"**At the collision settings** (the surface tension of the collision section's Weber "
+        f"numbers; {mode}; {c['seconds']:.0f} s): drops made as the collision drops are "
+        f"(`collision.relaxing_simulation`): lattice discs of case `{st['case']}` "
+        f"({st['lattice']} lattice, dx = {st['dx']:g}) of the radii below, relaxed alone with "
+        f"its physics ({st['kernel']} h = {st['h']:g}, H = {st['H']:g}, eta = {st['eta']:g}, "
+        f"zeta = {st['zeta']:g}, kappa = {st['kappa']:g}, temperature_density = "
+        f"{st['temperature_density']}, dt = {st['dt']:g}) and the scaling thermostat of the "
+        f"collision's drop relaxation (T = {st['thermostat_T']:g}, tau = "
+        f"{st['thermostat_tau']:g}) to t = {c['times']['t_form']:g} (the collision relaxes "
+        f"for 30), then sampled over t = {c['times']['t_average']:g} "
+        f"({c['times']['samples']} samples) and fitted as above: σ = "
+        f"{pm(fit['sigma'], fit['sigma_err'])}, p0 = {pm(fit['p0'], fit['p0_err'])}, "
+        f"χ²/dof = {g(fit['chi2_red'], 3)}.",
+        "",
+        "| disc radius | N | R (equimolar) | rho bulk | density field | T | dp mechanical "
+        "| dp fit | dp EOS field |",
+        "|---|---|---|---|---|---|---|---|---|"]
+    for p in c["points"]:
+        lines.append(f"| {p['block']:g} | {p['n_drop']} | {p['R']:.3f} | {p['rho']:.4f} "
+                     f"| {p['rho_field']:.4f} | {p['T']:.4f} | {pm(p['dp'], p['dp_err'])} "
+                     f"| {fit['p0'] + fit['sigma'] / p['R']:.4f} | {p['dp_eos']:.4f} |")
+    for f in c.get("failed", []):
+        lines.append(f"- disc radius {f['block']:g}: failed ({f['error']})")
+    res = np.asarray(c["fit"]["residuals"]) if c["fit"] else np.zeros(0)
+    if res.size and c["fit"]["chi2_red"] > CHI2_MAX:
+        rel = res / np.array([p["dp"] for p in c["points"]])
+        lines += ["", f"The points scatter about the line by {np.sqrt(np.mean(rel ** 2)):.1%} "
+                  "of dp (rms; residual signs "
+                  + " ".join("+" if r > 0 else "-" for r in res)
+                  + "), more than their error bars: these drops are relaxed lattice discs, "
+                  "crystals whose particles are alike, so the spread within a drop (its error "
+                  "bar) is small, while (most likely) the surface a disc cut from the lattice "
+                  "gets differs from radius to radius.  That scatter is no trend in 1/R; the "
+                  "error of σ is scaled by sqrt(χ²/dof)."]
+    lines.append("")
+    return "\n".join(lines)
+
+
 def _text(mode, res):
     lines = [
         "Static drops (cases `laplace2d`, `laplace3d`; one drop per case file, the block "
@@ -251,10 +411,15 @@ def validate(mode, out_dir):
     t0 = time.perf_counter()
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    res = measure(mode, cache=out_dir.parent / "_surface_drops")
+    cache = out_dir.parent / "_surface_drops"
+    res = measure(mode, cache=cache)
+    coll = measure_collision(mode, cache=cache)
+    data = {str(k): v for k, v in res.items()}
+    data[COLLISION_KEY] = coll
     (out_dir / RESULT_FILE.format(mode=mode)).write_text(
-        json.dumps({str(k): v for k, v in res.items()}, indent=1, default=float))
+        json.dumps(data, indent=1, default=float))
     rows = [row for dim in sorted(res) for row in rows_for(dim, res[dim])]
-    fig = _figure(out_dir / "laplace_dp_vs_inverse_radius.png", res)
-    return Result(rows=rows, figures=[fig], text=_text(mode, res),
+    rows += collision_rows(coll, res[2]["fit"] if 2 in res else None)
+    fig = _figure(out_dir / "laplace_dp_vs_inverse_radius.png", res, coll)
+    return Result(rows=rows, figures=[fig], text=_text(mode, res) + "\n" + _collision_text(mode, coll),
                   seconds=time.perf_counter() - t0)

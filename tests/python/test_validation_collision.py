@@ -146,11 +146,54 @@ def test_collision_case_files(name, B):
 
 def test_surface_tension_source(tmp_path):
     from pysph_front.validation import collision as C
+    from pysph_front.validation import laplace as L
     sig, err, src = C.surface_tension("quick", tmp_path / "collision")
-    if "SIGMA_2D" not in src:        # no constant from the Laplace module: CASES.md's
+    if L.SIGMA_2D_COLLISION is None:   # no full-report value: CASES.md's
         assert (sig, err) == C.SIGMA_CASES and "CASES.md" in src
+        assert not C.measured_at_settings(src)
+    else:                              # the full report's value at the collision settings
+        assert (sig, err) == tuple(L.SIGMA_2D_COLLISION[:2])
+        assert C.measured_at_settings(src) and "SIGMA_2D_COLLISION" in src
+    default = (sig, err, src)
+    # the T = 0.2 (short) fit of the Laplace validation is not at the collision settings
     (tmp_path / "laplace").mkdir()
-    (tmp_path / "laplace" / "laplace_quick.json").write_text(
-        '{"2": {"fit": {"sigma": 2.2, "sigma_err": 0.1}}}')
+    f = tmp_path / "laplace" / "laplace_quick.json"
+    f.write_text('{"2": {"fit": {"sigma": 2.2, "sigma_err": 0.1}}}')
+    assert C.surface_tension("quick", tmp_path / "collision") == default
+    # its fit at the collision settings is
+    f.write_text('{"2": {"fit": {"sigma": 2.2, "sigma_err": 0.1}}, '
+                 '"2_collision": {"fit": {"sigma": 1.9, "sigma_err": 0.05, "chi2_red": 0.4}, '
+                 '"points": [{"R": 6.0}, {"R": 8.0}, {"R": 14.1}]}}')
     sig, err, src = C.surface_tension("quick", tmp_path / "collision")
-    assert (sig, err) == (2.2, 0.1) and "Laplace" in src
+    assert (sig, err) == (1.9, 0.05) and C.measured_at_settings(src)
+    assert "laplace_quick.json" in src and "R = 6.0-14.1" in src and "T = 0.3" in src
+    # another mode's file is not read
+    assert C.surface_tension("full", tmp_path / "collision") == default
+
+
+def test_laplace_at_the_collision_settings(tmp_path, monkeypatch):
+    """The Laplace validation's drops at the collision settings (tiny and
+    short here): made as the collision drops are, cached, fitted, rows."""
+    from pysph_front.validation import collision as C
+    from pysph_front.validation import laplace as L
+    monkeypatch.setitem(L.COLLISION_RADII, "quick", (4.0, 5.0, 6.0))
+    monkeypatch.setitem(L.COLLISION_T_FORM, "quick", 1.0)
+    monkeypatch.setitem(L.COLLISION_T_AVERAGE, "quick", 0.2)
+    monkeypatch.setitem(L.COLLISION_SAMPLES, "quick", 2)
+    c = L.measure_collision("quick", cache=tmp_path)
+    st = c["settings"]
+    spec = C.case_spec(L.COLLISION_CASE)
+    assert st["temperature_density"] == "long" and st["thermostat_T"] == spec["temperature"]
+    assert st["thermostat_tau"] == C.RELAX_TAU and st["eta"] == spec["physics"]["eta"]
+    assert [p["block"] for p in c["points"]] == [4.0, 5.0, 6.0] and not c["failed"]
+    assert len(list(tmp_path.glob("formed_2d_collision_r*.h5"))) == 3
+    for p in c["points"]:
+        assert p["T"] == pytest.approx(spec["temperature"], rel=0.2)
+    assert c["fit"] is not None and np.isfinite(c["fit"]["sigma"])
+    again = L.measure_collision("quick", cache=tmp_path)          # from the cache
+    assert [p["dp"] for p in again["points"]] == [p["dp"] for p in c["points"]]
+    rows = L.collision_rows(c, {"sigma": 2.0})
+    assert [r.case for r in rows] == [L.COLLISION_LABEL] * 2
+    assert "against T = 0.2" in rows[0].error and "χ²/dof" in rows[1].ours
+    assert "| 4 |" in L._collision_text("quick", c)
+    assert L.collision_rows({**c, "fit": None}, None)[0].ok is False
