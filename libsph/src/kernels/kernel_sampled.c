@@ -97,6 +97,7 @@ int kernel_sampled_init(kernel_sampled *ks, const sph_kernel_type *k, int dim,
     ks->w_scale = k->norm[dim - 1] / pow(h, dim);
     ks->dw_scale = ks->w_scale * ks->inv_h_step;
     ks->nint = nint;
+    ks->nint_d = (double)nint;
     ks->coef = coef;
     return SPH_OK;
 
@@ -112,4 +113,5 @@ void kernel_sampled_free(kernel_sampled *ks)
     free(ks->coef);
     ks->coef = NULL;
     ks->nint = 0;
+    ks->nint_d = 0.0;
 }

@@ -28,6 +28,10 @@ typedef struct kernel_sampled {
     double w_scale;     /* norm / h^dim                                    */
     double dw_scale;    /* norm / h^dim * inv_h_step (d/dr of t)           */
     size_t nint;        /* number of intervals                             */
+    double nint_d;      /* the same as a double: the hot path converts
+                           nothing unsigned (size_t <-> double conversions
+                           take several instructions on x86-64; signed
+                           ones take one)                                  */
     double *coef;       /* 4 * nint cubic coefficients in t, Horner order  */
 } kernel_sampled;
 
@@ -42,12 +46,12 @@ static inline void kernel_sampled_eval(const kernel_sampled *ks, double r,
                                        double *w, double *dw)
 {
     double x = r * ks->inv_h_step;
-    if (!(x < (double)ks->nint)) { /* also NaN and x >= 2^64: no cast then */
+    if (!(x < ks->nint_d)) { /* also NaN: no cast then */
         *w = 0.0;
         *dw = 0.0;
         return;
     }
-    size_t i = (size_t)x;
+    long i = (long)x; /* 0 <= x < nint: exact, and a single instruction */
     double t = x - (double)i;
     const double *c = ks->coef + 4 * i;
     *w = ks->w_scale * (c[0] + t * (c[1] + t * (c[2] + t * c[3])));
@@ -58,9 +62,9 @@ static inline void kernel_sampled_eval(const kernel_sampled *ks, double r,
 static inline double kernel_sampled_w(const kernel_sampled *ks, double r)
 {
     double x = r * ks->inv_h_step;
-    if (!(x < (double)ks->nint))
+    if (!(x < ks->nint_d))
         return 0.0;
-    size_t i = (size_t)x;
+    long i = (long)x;
     double t = x - (double)i;
     const double *c = ks->coef + 4 * i;
     return ks->w_scale * (c[0] + t * (c[1] + t * (c[2] + t * c[3])));
