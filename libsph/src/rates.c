@@ -624,6 +624,14 @@ PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *shared, size_t
      * a double * could otherwise alias c->min_r2 or any other double of
      * the context and force reloads in the inner loops. */
     pass_ctx local = *shared, *c = &local;
+    /* The same for the two lists this thread pushes to: the lists of all
+     * threads lie side by side in sph_sim, and pushing through them there
+     * would bounce their cache lines between the cores on every pair
+     * (false sharing: it made the density pass as slow on 2 threads as on
+     * 1). */
+    pair_list near = *shared->list, far = *shared->far;
+    local.list = &near;
+    local.far = &far;
     for (size_t cell = c0; cell < c1; cell++) {
         const size_t b0 = g->cell_start[cell], b1 = g->cell_start[cell + 1];
         const size_t *nbr = g->cell_nbr + cell * SPH_HALF_STENCIL_MAX;
@@ -644,6 +652,8 @@ PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *shared, size_t
     shared->min_i = local.min_i;
     shared->min_j = local.min_j;
     shared->list_failed = local.list_failed;
+    *shared->list = near;
+    *shared->far = far;
 }
 
 #define DEFINE_DENSITY_PASS(NAME, DIM)                                           \

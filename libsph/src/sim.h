@@ -84,10 +84,6 @@ typedef struct particle_arrays {
 typedef struct pair_list {
     uint32_t *ij;                /* i0, j0, i1, j1, ...                    */
     size_t n, cap;               /* pairs held, capacity in pairs          */
-    /* one cache line per list: threads push to neighbouring lists of the
-     * array at once, and a shared line would bounce between cores on
-     * every push (false sharing: 2 threads were 1.2x, not 1.9x) */
-    char pad[64 - sizeof(uint32_t *) - 2 * sizeof(size_t)];
 } pair_list;
 
 /* A copy of the integrated state, to restore the last good step. */
