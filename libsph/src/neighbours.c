@@ -7,8 +7,22 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include "neighbours.h"
 #include "sph/sph.h"
+
+/* The loops over particles below are split among g->threads OpenMP
+ * threads when the caller asks; each writes only its own entries (the
+ * bounding box is a min/max reduction, exact in any order; the radix sort
+ * keeps its stable order with per-thread histograms), so the grid does not
+ * depend on the thread count. */
+#ifdef _OPENMP
+#define GRID_PRAGMA(text) _Pragma(#text)
+#else
+#define GRID_PRAGMA(text)
+#endif
 
 #define RADIX_BITS 11
 #define RADIX_SIZE (1u << RADIX_BITS)
@@ -25,6 +39,7 @@ void grid_free(neighbour_grid *g)
     free(g->cell_nnbr);
     free(g->cell_nbr);
     free(g->hash);
+    free(g->radix_count);
     memset(g, 0, sizeof *g);
 }
 
@@ -70,25 +85,62 @@ static int grow_cells(neighbour_grid *g, size_t ncells)
     return SPH_OK;
 }
 
-/* Stable LSD radix sort of (key, order) pairs, only over the bits used. */
-static void radix_sort(neighbour_grid *g, size_t n, uint64_t max_key)
+static int grid_threads(const neighbour_grid *g)
 {
+#ifdef _OPENMP
+    return g->threads > 1 ? g->threads : 1;
+#else
+    (void)g;
+    return 1;
+#endif
+}
+
+/* Stable LSD radix sort of (key, order) pairs, only over the bits used.
+ * With T threads each digit pass counts T contiguous chunks separately and
+ * gives chunk t of bucket b the places after chunks 0..t-1 of bucket b:
+ * the same stable order as the serial sort. */
+static int radix_sort(neighbour_grid *g, size_t n, uint64_t max_key)
+{
+    const int nt = grid_threads(g);
+    if (nt > g->radix_count_threads) {
+        size_t *cnt = realloc(g->radix_count, (size_t)nt * RADIX_SIZE * sizeof *cnt);
+        if (!cnt)
+            return SPH_ERR_NOMEM;
+        g->radix_count = cnt;
+        g->radix_count_threads = nt;
+    }
+    size_t *count = g->radix_count;
     uint64_t *k_in = g->key, *k_out = g->tmp_key;
     size_t *i_in = g->order, *i_out = g->tmp_idx;
     for (unsigned shift = 0; shift < 64 && (max_key >> shift) != 0; shift += RADIX_BITS) {
-        size_t count[RADIX_SIZE] = {0};
-        for (size_t k = 0; k < n; k++)
-            count[(k_in[k] >> shift) & (RADIX_SIZE - 1)]++;
-        size_t sum = 0;
-        for (size_t b = 0; b < RADIX_SIZE; b++) {
-            size_t c = count[b];
-            count[b] = sum;
-            sum += c;
-        }
-        for (size_t k = 0; k < n; k++) {
-            size_t dst = count[(k_in[k] >> shift) & (RADIX_SIZE - 1)]++;
-            k_out[dst] = k_in[k];
-            i_out[dst] = i_in[k];
+        GRID_PRAGMA(omp parallel num_threads(nt))
+        {
+#ifdef _OPENMP
+            const int t = omp_get_thread_num();
+#else
+            const int t = 0;
+#endif
+            size_t *mine = count + (size_t)t * RADIX_SIZE;
+            const size_t a = n * (size_t)t / (size_t)nt, b = n * (size_t)(t + 1) / (size_t)nt;
+            memset(mine, 0, RADIX_SIZE * sizeof *mine);
+            for (size_t k = a; k < b; k++)
+                mine[(k_in[k] >> shift) & (RADIX_SIZE - 1)]++;
+            GRID_PRAGMA(omp barrier)
+            GRID_PRAGMA(omp single)
+            {
+                size_t sum = 0;
+                for (size_t d = 0; d < RADIX_SIZE; d++)
+                    for (int u = 0; u < nt; u++) {
+                        size_t c = count[(size_t)u * RADIX_SIZE + d];
+                        count[(size_t)u * RADIX_SIZE + d] = sum;
+                        sum += c;
+                    }
+            }
+            for (size_t k = a; k < b; k++) {
+                size_t dst = mine[(k_in[k] >> shift) & (RADIX_SIZE - 1)]++;
+                k_out[dst] = k_in[k];
+                i_out[dst] = i_in[k];
+            }
         }
         uint64_t *tk = k_in; k_in = k_out; k_out = tk;
         size_t *ti = i_in; i_in = i_out; i_out = ti;
@@ -98,6 +150,7 @@ static void radix_sort(neighbour_grid *g, size_t n, uint64_t max_key)
         memcpy(g->key, k_in, n * sizeof *k_in);
         memcpy(g->order, i_in, n * sizeof *i_in);
     }
+    return SPH_OK;
 }
 
 static size_t hash_slot(const neighbour_grid *g, uint64_t key)
@@ -182,18 +235,30 @@ int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
         g->cell_start[0] = 0;
         return SPH_OK;
     }
+    const int nt = grid_threads(g);
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (int d = 0; d < dim; d++) {
-        lo[d] = hi[d] = x[d][0];
+        const double *xd = x[d];
+        double l = xd[0], h = xd[0];
+        int bad = 0;
+        GRID_PRAGMA(omp parallel for schedule(static) num_threads(nt) reduction(min : l)
+                    reduction(max : h) reduction(| : bad))
         for (size_t i = 0; i < n; i++) {
-            double v = x[d][i];
-            if (!isfinite(v)) {
-                snprintf(err, errlen, "neighbour grid: particle position %zu is not finite", i);
-                return SPH_ERR_DOMAIN;
-            }
-            if (v < lo[d]) lo[d] = v;
-            if (v > hi[d]) hi[d] = v;
+            double v = xd[i];
+            bad |= !isfinite(v);
+            if (v < l) l = v;
+            if (v > h) h = v;
         }
+        if (bad) {
+            for (size_t i = 0; i < n; i++)
+                if (!isfinite(xd[i])) {
+                    snprintf(err, errlen, "neighbour grid: particle position %zu is not finite",
+                             i);
+                    return SPH_ERR_DOMAIN;
+                }
+        }
+        lo[d] = l;
+        hi[d] = h;
     }
     g->cell_size = radius;
     double total = 1.0, cells[3];
@@ -215,6 +280,7 @@ int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
         g->ncell[d] = (int64_t)cells[d];
     }
     uint64_t max_key = 0;
+    GRID_PRAGMA(omp parallel for schedule(static) num_threads(nt) reduction(max : max_key))
     for (size_t i = 0; i < n; i++) {
         uint64_t key = 0;
         for (int d = dim - 1; d >= 0; d--) {
@@ -228,9 +294,11 @@ int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
         if (key > max_key)
             max_key = key;
     }
-    radix_sort(g, n, max_key);
-    for (int d = 0; d < dim; d++)
-        for (size_t k = 0; k < n; k++)
+    if ((rc = radix_sort(g, n, max_key)))
+        return rc;
+    GRID_PRAGMA(omp parallel for schedule(static) num_threads(nt))
+    for (size_t k = 0; k < n; k++)
+        for (int d = 0; d < dim; d++)
             g->sx[d][k] = x[d][g->order[k]];
 
     size_t ncells = 1;

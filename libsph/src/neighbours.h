@@ -19,6 +19,9 @@
 
 typedef struct neighbour_grid {
     int dim;
+    int threads;             /* OpenMP threads for the build (set by the
+                                caller; <= 1: serial); the grid is the same
+                                for any count                             */
     double cell_size;
     double origin[3];
     int64_t ncell[3];        /* cells per axis over the bounding box       */
@@ -39,6 +42,8 @@ typedef struct neighbour_grid {
     size_t *tmp_idx;
     size_t hash_cap;
     size_t *hash;            /* cell index + 1, 0 empty                    */
+    size_t *radix_count;     /* threads x RADIX_SIZE histogram scratch     */
+    int radix_count_threads; /* threads it has room for                    */
 } neighbour_grid;
 
 /* (Re)build over n particles at x[d][i], with cells of side >= radius. */

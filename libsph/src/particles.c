@@ -187,9 +187,10 @@ int particles_permute(sph_sim *sim, const size_t *perm)
     int na = double_arrays(&sim->pa, arr, MAX_ARRAYS);
     for (int k = 0; k < na; k++) {
         double *a = *arr[k];
+        PARALLEL_FOR(sim, n)
         for (size_t i = 0; i < n; i++)
             scratch[i] = a[perm[i]];
-        memcpy(a, scratch, n * sizeof(double));
+        parallel_copy(sim, &a, &scratch, 1, n);
     }
     int64_t *ids = sim->backup.id;
     for (size_t i = 0; i < n; i++)

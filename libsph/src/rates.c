@@ -812,6 +812,7 @@ static int neighbours_update(sph_sim *sim)
     if (sim->n_total > UINT32_MAX) /* pair lists hold 32-bit indices */
         return sim_fail(sim, SPH_ERR_DOMAIN, "%zu particles with halos exceed 2^32 - 1",
                         sim->n_total);
+    sim->grid.threads = loop_threads(sim, sim->n_total);
     rc = grid_build(&sim->grid, sim->dim, sim->n_total, sim->pa.x, interaction_radius(sim),
                     err, sizeof err);
     if (rc == SPH_ERR_NOMEM)
