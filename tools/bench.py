@@ -20,9 +20,10 @@ of
               counted once per step although the three pair passes
               (density, gradient, force) each visit it
   neigh       2 x pairs / N: mean number of interaction partners
-  B/part      growth of the process's resident memory from before the
-              simulation is created to after its timed steps, / N (the
-              first repeat: later ones reuse freed memory)
+  B/part      growth of the resident memory of a fresh process from before
+              the simulation is created to after init and 3 steps, / N
+              (measured in a child process per case and N: in this one,
+              later cases would reuse memory freed by earlier ones)
   speed-up    time at 1 thread / time at T threads (same N, same run)
   spread      (max - min) / median of the repeats
 
@@ -155,8 +156,7 @@ def cohesive(eos):
 
 
 def time_one(sph, build, threads, steps):
-    """(seconds per step, memory growth, positions, interaction radius)."""
-    rss0 = rss_bytes()
+    """(seconds per step, positions, interaction radius)."""
     sim = build(threads)
     try:
         sim.init()
@@ -164,24 +164,50 @@ def time_one(sph, build, threads, steps):
         t0 = time.perf_counter()
         sim.step(steps)
         wall = time.perf_counter() - t0
-        mem = rss_bytes() - rss0
         x = sim.field("position")
         h, H = sim.get("h"), sim.get("H")
         radius = sph.kernel_support(sim.kernel) * (max(h, H or 2 * h) if cohesive(sim.eos) else h)
     finally:
         sim.close()
-    return wall / steps, mem, x, radius
+    return wall / steps, x, radius
 
 
-def run_case(sph, name, build, n, threads_list, repeats, steps, seconds, log):
+def memory_per_particle(case, n_target, build_dir):
+    """Bytes per particle of (case, N) at 1 thread, in a fresh child process
+    (tools/bench.py --memory-probe)."""
+    import subprocess
+    cmd = [sys.executable, "-P", str(pathlib.Path(__file__).resolve()), "--memory-probe",
+           case, str(n_target)] + (["--build", build_dir] if build_dir else [])
+    out = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ))
+    try:
+        return float(out.stdout.strip().split()[-1])
+    except (ValueError, IndexError):
+        return float("nan")
+
+
+def memory_probe(sph, case, n_target):
+    """The child side: RSS growth per particle of one simulation."""
+    if case in ("drop2d", "drop3d"):
+        n, build = drop_builder(sph, 2 if case == "drop2d" else 3, n_target)
+    else:
+        n, build = case_builder(sph, case)
+    rss0 = rss_bytes()
+    sim = build(1)
+    sim.init()
+    sim.step(3)
+    print(f"{(rss_bytes() - rss0) / n:.1f}")
+    sim.close()
+
+
+def run_case(sph, name, build, n, threads_list, repeats, steps, seconds, log,
+             bytes_per_particle=float("nan")):
     rows, base = [], None
     for threads in threads_list:
-        times, mems, x, radius = [], [], None, None
+        times, x, radius = [], None, None
         want = repeats
         while len(times) < want:
-            t_step, mem, x, radius = time_one(sph, build, threads, steps)
+            t_step, x, radius = time_one(sph, build, threads, steps)
             times.append(t_step)
-            mems.append(mem)
             if len(times) == 1:     # small N: more repeats for --seconds of work
                 want = max(repeats, min(200, math.ceil(seconds / (t_step * steps))))
         med = statistics.median(times)
@@ -193,7 +219,7 @@ def run_case(sph, name, build, n, threads_list, repeats, steps, seconds, log):
                          us_per_particle_step=1e6 * med / n,
                          ns_per_pair=1e9 * med / max(pairs, 1),
                          pairs_per_step=pairs, neighbours=2.0 * pairs / n,
-                         bytes_per_particle=mems[0] / n,
+                         bytes_per_particle=bytes_per_particle,
                          speedup=base / med if base else None,
                          spread=(max(times) - min(times)) / med))
         log(format_row(rows[-1]))
@@ -284,10 +310,14 @@ def main(argv=None):
                     "an installed pysph_front, else build/)")
     ap.add_argument("--json", help="write the rows, verdicts and machine as JSON here")
     ap.add_argument("--peer", choices=["pysph"], help="also time a peer code")
+    ap.add_argument("--memory-probe", nargs=2, metavar=("CASE", "N"), help=argparse.SUPPRESS)
     ap.add_argument("--peer-steps", type=int, default=200,
                     help="timed steps of the peer comparison (at most 1090)")
     args = ap.parse_args(argv)
     sph = import_front(args.build)
+    if args.memory_probe:
+        memory_probe(sph, args.memory_probe[0], int(float(args.memory_probe[1])))
+        return 0
     sizes = {"drop2d": [1000, 10000, 100000, 1000000], "drop3d": [10000, 100000]}
     if args.quick:
         sizes = {"drop2d": [1000, 10000], "drop3d": [10000]}
@@ -310,11 +340,11 @@ def main(argv=None):
             for n in sizes.get(case, []):
                 n_real, build = drop_builder(sph, 2 if case == "drop2d" else 3, n)
                 rows += run_case(sph, case, build, n_real, threads, args.repeats, args.steps,
-                                 args.seconds, log)
+                                 args.seconds, log, memory_per_particle(case, n, args.build))
         else:
             n_real, build = case_builder(sph, case)
             rows += run_case(sph, case, build, n_real, threads, args.repeats, args.steps,
-                             args.seconds, log)
+                             args.seconds, log, memory_per_particle(case, n_real, args.build))
     peer_rows = []
     if args.peer == "pysph":
         import bench_peer_pysph as peer
