@@ -1,6 +1,8 @@
-"""Drop formation (drop2d, drop3d): a square block / a cube of vdW fluid
-pulls itself into a round drop (seed paper's 2D and 3D formation;
-METHOD.md 8.1-8.2; CASES.md drop2d / drop3d).
+"""Drop formation (drop2d, drop3d, drop3d_large): a square block / a cube
+of vdW fluid pulls itself into a round drop (seed paper's 2D and 3D
+formation; METHOD.md 8.1-8.2; CASES.md drop2d / drop3d).  drop3d_large (a
+20^3 cube at the spacing whose summation density is the liquid's; see its
+case file for why drop3d's spacing fails above 10^3) runs in full mode only.
 
 Measured on the final state of each case: the equilibrium radius from the
 area / volume of the particles' share and from the radius of gyration, the
@@ -20,8 +22,9 @@ from ._drop_runs import PHYSICS_KEYS, drop_state, figure, g, params_line, pct, r
 TITLE = "Drop formation: a square and a cube pull themselves into a round drop"
 ORDER = 10
 
-#: (case, t_end quick, t_end full)
-CASES = (("drop2d", 60.0, 150.0), ("drop3d", 10.0, 50.0))
+#: (case, t_end quick, t_end full); None: not run in that mode.  drop3d_large
+#: (20^3 = 8000 particles, several minutes on 2 cores) is full-only.
+CASES = (("drop2d", 60.0, 150.0), ("drop3d", 10.0, 50.0), ("drop3d_large", None, 50.0))
 #: round: boundary spread below this (a square block 0.13, a cube 0.11, a
 #: lattice disc / sphere of this size 0.014 / 0.016)
 ROUND = 0.04
@@ -209,7 +212,8 @@ def _drops_figure(path, results, initial):
 
 def validate(mode, out_dir):
     results, rows, initial = [], [], {}
-    text = ["Each case runs its file in `cases/` (`sph run drop2d`, `sph run drop3d`) to "
+    text = ["Each case runs its file in `cases/` (`sph run drop2d`, `sph run drop3d`, "
+            "`sph run drop3d_large`) to "
             "the time below; the final state is measured.  Metrics as defined in CASES.md "
             "(bulk density inside R/2, R from the particles' share and from gyration, "
             "clustering against the median nearest-neighbour distance); roundness and the "
@@ -217,6 +221,8 @@ def validate(mode, out_dir):
     from ..case_build import load_case
     for name, t_quick, t_full in CASES:
         t_end = t_quick if mode == "quick" else t_full
+        if t_end is None:
+            continue
         with load_case(name) as sim:
             initial[name] = sim.field("position")
         run = run_case(name, t_end, sample=_sample, sample_every=t_end / 30)
@@ -253,10 +259,23 @@ def validate(mode, out_dir):
                  "is; h = 0.8 gives 0.85 and h = 1.2 0.58, so the ratio follows h / spacing, "
                  "not the time step or the heat flux.  The reference run's 0.8 is not "
                  "reproduced at h = 1."]
+    text += ["", "**Larger 3D drops** (case `drop3d_large`, a 20^3 cube, full mode only): "
+             "drop3d's cube at dx = 0.81 forms up to 10^3 particles; 15^3 fails at t = 0.59 "
+             "(a particle near the centre reaches T < 0; with the fixed or the adaptive step "
+             "alike; exploration runs, not repeated by the report).  The cause is the start, "
+             "not the size: libsph starts the continuity "
+             "density from the summation density, which the hyperbolic kernel's cusp puts "
+             "5.2% above m/dx^3 on that lattice (1.98, 1% below 1/b), so the bulk starts at "
+             "p = +32 instead of the liquid's p ~ 0, expands nearly adiabatically "
+             "(T (1/rho - b) ~ const: T 0.2 -> ~0.04), and in cubes above 10^3 the release "
+             "waves meeting at the centre drive it to T = 0.  drop3d_large starts at "
+             "dx = 0.825, where the summation density is the binodal liquid's at T = 0.2 "
+             "(1.883 against 1.894, p = +0.05): only surface tension moves the cube, and "
+             "T stays within 0.19-0.29 over the first t = 2 (15^3; see the case file)."]
     if mode == "quick":
-        text.append("*Quick mode: drop2d to t = 60, drop3d to t = 10 (full: 150 and 50); the "
-                    "radius is within 0.1% of its final value by then, the temperature not "
-                    "quite at the thermostat target.*")
+        text.append("*Quick mode: drop2d to t = 60, drop3d to t = 10 (full: 150 and 50), "
+                    "drop3d_large not run (full: t = 50); the radius is within 0.1% of its "
+                    "final value by then, the temperature not quite at the thermostat target.*")
     f1 = out_dir / "formation_profiles.png"
     f2 = out_dir / "formation_drops.png"
     _profiles_figure(f1, results)
