@@ -360,6 +360,22 @@ PAIR_INLINE void gradient_flush(pass_ctx *c, size_t i, const i_sums *si, const i
             c->o.q[d][i] += si->q[d];
 }
 
+/* The per-particle factors the force pass reads besides S: q/rho^2, the
+ * artificial stress R, p_coh/rhoH^2. */
+static inline void finish_particle(const pass_ctx *c, particle_arrays *pa, size_t i,
+                                   double inv_r2, int dim)
+{
+    if (c->two_step)
+        for (int d = 0; d < dim; d++)
+            pa->q[d][i] *= inv_r2;
+    if (c->as_eps > 0) {
+        double ptot = pa->p[i] + pa->pc[i];
+        pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
+    }
+    if (c->cohesive)
+        pa->pcr[i] = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]);
+}
+
 /* From the velocity gradient G (held in S) to S/rho^2 with
  * S = -p I + eta (G + G^T) + (zeta - 2 eta/d) tr(G) I; q to q/rho^2. */
 static void finish_stress(sph_sim *sim, const pass_ctx *c)
@@ -374,15 +390,7 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
         for (size_t i = 0; i < no; i++) {
             double inv_r2 = 1.0 / (pa->rho[i] * pa->rho[i]);
             pa->S[0][i] = -pa->p[i] * inv_r2;
-            if (c->two_step)
-                for (int d = 0; d < dim; d++)
-                    pa->q[d][i] *= inv_r2;
-            if (c->as_eps > 0) {
-                double ptot = pa->p[i] + pa->pc[i];
-                pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
-            }
-            if (c->cohesive)
-                pa->pcr[i] = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]);
+            finish_particle(c, pa, i, inv_r2, dim);
         }
         return;
     }
@@ -401,15 +409,7 @@ static void finish_stress(sph_sim *sim, const pass_ctx *c)
                     s += (zeta - 2.0 * eta / dim) * tr - pa->p[i];
                 pa->S[k * dim + l][i] = s * inv_r2;
             }
-        if (c->two_step)
-            for (int d = 0; d < dim; d++)
-                pa->q[d][i] *= inv_r2;
-        if (c->as_eps > 0) {
-            double ptot = pa->p[i] + pa->pc[i];
-            pa->R[i] = ptot < 0 ? c->as_eps * (-ptot) * inv_r2 : 0.0;
-        }
-        if (c->cohesive)
-            pa->pcr[i] = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]);
+        finish_particle(c, pa, i, inv_r2, dim);
     }
 }
 
