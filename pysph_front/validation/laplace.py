@@ -2,8 +2,9 @@
 static drops is linear in 1/R, dp = (d - 1) sigma / R; sigma from the slope.
 
 Cases laplace2d / laplace3d (one drop each) are run at several sizes by
-overriding [particles] n: drop2d's block (dx = 1) / drop3d's cube
-(dx = 0.81) formed into a drop at rest, thermostatted to T = 0.2, then
+overriding [particles] n: drop2d's block (dx = 1) / drop3d_large's cube
+(dx = 0.825, the liquid's summation density) formed into a drop at rest,
+thermostatted to T = 0.2, then
 sampled over a window (residual breathing averages out).  dp is the
 mechanical pressure of the bulk (the particles within R/2 of the centre),
 from the virial of libsph's pair forces (analysis_surface.bulk_virial_pressure)
@@ -15,8 +16,10 @@ too and reported next to it.
 
 CASES.md's reference (an independent implementation of METHOD.md with the
 drop2d parameters): 2D sigma = 1.96 +- 0.21 over R = 8-16; drops with R
-below about 1.5 x the cohesive support 2H do not follow 1/R.  The radii here
-start at that bound (1.5 x 2H = 6).
+below about 1.5 x the cohesive support 2H do not follow 1/R.  The 2D radii
+here start at that bound (1.5 x 2H = 6); the 3D radii (full mode) span
+R = 5.1-10.2 (six cubes 10^3-20^3), the quick mode's three small cubes
+(R = 4.1-6.1) only check that the machinery runs.
 
 At the collision settings (``measure_collision``): the surface tension the
 collision validation's Weber numbers use.  The drops are made as the
@@ -43,15 +46,19 @@ ORDER = 40
 
 CASES = {2: "laplace2d", 3: "laplace3d"}
 #: block sizes (edge, particles per axis) per mode and dimension: 2D blocks
-#: at dx = 1 give R = 0.42 n, 3D cubes at dx = 0.81 R = 0.51 n
-#: (3D: the 9^3, 14^3 and 16^3 cubes and lattice balls of R = 6-8 fail in
-#: the first time unit: their surface particles cool to T < 0 and the vdW
-#: pressure is refused; see the case file)
-BLOCKS = {"quick": {2: (20, 24, 28), 3: (8, 10)},
-          "full": {2: (20, 25, 30, 40, 50), 3: (8, 10, 12)}}
+#: at dx = 1 give R = 0.42 n, 3D cubes at dx = 0.825 R = 0.51 n (equimolar;
+#: 10^3: 5.1, 20^3: 10.2).  At drop3d's dx = 0.81 cubes above 10^3 failed
+#: in the first time unit (the summation start 1% below 1/b: the bulk
+#: expands and cools through T = 0; see the case files), which had kept the
+#: 3D fit to R = 4.1-6.1, none above 1.5 x 2H = 6)
+BLOCKS = {"quick": {2: (20, 24, 28), 3: (8, 10, 12)},
+          "full": {2: (20, 25, 30, 40, 50), 3: (10, 12, 14, 16, 18, 20)}}
 #: formation time per mode and dimension (the 2D 30 x 30 block is round and
 #: its bulk pressure steady to 0.2% by t = 150; the 3D 12^3 cube still
-#: carries kinetic energy 1.5 (0.9 per mil of its cohesive energy) at t = 30)
+#: carries kinetic energy 1.5 (0.9 per mil of its cohesive energy) at t = 30;
+#: at dx = 0.825 the 15^3 radius is within 0.4% of the final after t = 10,
+#: and at t = 50 the 20^3 drop keeps kinetic energy 4.9 of residual breathing,
+#: 6e-4 per particle, which the window below averages)
 T_FORM = {"quick": {2: 80.0, 3: 15.0}, "full": {2: 150.0, 3: 50.0}}
 #: averaging window and samples after formation (residual breathing)
 T_AVERAGE = {"quick": {2: 16.0, 3: 4.0}, "full": {2: 30.0, 3: 10.0}}
@@ -290,6 +297,19 @@ def rows_for(dim, r):
     return rows
 
 
+def dimension_row(f2, f3):
+    """The 3D sigma against the 2D one (fits of the mechanical dp): the same
+    vdW fluid and interface, so sigma should hardly depend on dimension;
+    a comparison, not a pass / fail criterion."""
+    dev = f3["sigma"] - f2["sigma"]
+    comb = math.hypot(f3["sigma_err"], f2["sigma_err"])
+    return Row(CASES[3], "σ (3D) against σ (2D, same physics and T)",
+               f"about equal: σ_2D = {pm(f2['sigma'], f2['sigma_err'])}",
+               pm(f3["sigma"], f3["sigma_err"]),
+               f"{dev / f2['sigma']:+.0%} ({dev / comb:+.1f} combined σ)" if comb > 0 else "nan",
+               ok=True)
+
+
 def collision_rows(c, ref=None):
     """The rows of the drops at the collision settings (measure_collision's
     dict); ref: the T = 0.2 2D fit, for comparison."""
@@ -361,7 +381,9 @@ def _text(mode, res):
     lines = [
         "Static drops (cases `laplace2d`, `laplace3d`; one drop per case file, the block "
         "size overridden per drop): drop2d's square block at dx = 1 (rho = 1) contracted into "
-        "a drop / drop3d's cube at dx = 0.81 rounded, thermostatted to T = 0.2 (scaling, "
+        "a drop / drop3d_large's cube at dx = 0.825 (its summation density is the liquid's, "
+        "1.883; at drop3d's 0.81 it is 1% below 1/b and cubes above 10^3 expand, cool through "
+        "T = 0 and fail) rounded, thermostatted to T = 0.2 (scaling, "
         "tau = 5), then sampled over a window; drop2d's physics (hyperbolic h = 1, H = 2, "
         "eta = 1, zeta = 0.1, kappa = 5, dt = 0.01). Formed drops, not lattice discs cut at "
         "the liquid density: those stay crystalline and deform plastically (see the "
@@ -419,6 +441,8 @@ def validate(mode, out_dir):
     (out_dir / RESULT_FILE.format(mode=mode)).write_text(
         json.dumps(data, indent=1, default=float))
     rows = [row for dim in sorted(res) for row in rows_for(dim, res[dim])]
+    if 2 in res and 3 in res:
+        rows.append(dimension_row(res[2]["fit"], res[3]["fit"]))
     rows += collision_rows(coll, res[2]["fit"] if 2 in res else None)
     fig = _figure(out_dir / "laplace_dp_vs_inverse_radius.png", res, coll)
     return Result(rows=rows, figures=[fig], text=_text(mode, res) + "\n" + _collision_text(mode, coll),
