@@ -17,10 +17,12 @@ Error model: the error is first order in dx.  Monaghan's artificial
 viscosity (alpha = 0.1, PySPH's value) acts as a viscosity
 nu = alpha h c0 / 8 = 0.57 at dx = 0.025 that resists the stretching of
 the free surface; it scales with h = 1.3 dx.  Measured (leapfrog, Gaussian
-kernel, h = 1.3 dx): max-y error -1.81%, -0.91%, -0.47% at dx = 0.05,
-0.025, 0.0125, i.e. -0.37 dx (order 1.0, 0.95); with alpha = 0 the error
-is +0.26% at dx = 0.025.  The tolerance is |error| <= 0.5 dx (35% above
-the measured first-order constant).
+kernel, h = 1.3 dx, PySPH's XSPH eps = 0.5): max-y error -1.98%, -1.03%,
+-0.55% at dx = 0.05, 0.025, 0.0125, i.e. -0.40, -0.41, -0.44 dx (order
+0.94, 0.90); with alpha = 0 the error is +0.03% at dx = 0.025.  Without
+XSPH (before the case matched PySPH's) it was -1.81%, -0.91%, -0.47%
+(-0.37 dx).  The tolerance is |error| <= 0.5 dx (set from the run
+without XSPH, 35% above its constant; 14% above the finest run now).
 """
 import math
 
