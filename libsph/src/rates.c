@@ -11,6 +11,10 @@
  *
  * Every pair is visited once per pass and applied to both particles with
  * opposite signs, so total momentum and energy are conserved to round-off.
+ * Pass 1 scans the cells and records the pairs (near: r < support x h;
+ * far: cohesion only), which passes 2 and 3 walk.  Without viscosity the
+ * stress is -p I and, with continuity density and no two-step heat flux,
+ * pass 1 also sums continuity and XSPH, and pass 2 is skipped.
  * Notation: g = grad_a W_ab = W'(r) r_ab / r, u_ab = u_a - u_b.
  */
 #include <math.h>
