@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "eos/eos_registry.h"
+#include "message.h"
 
 #define EOS_USER_MAX 64
 
@@ -24,12 +25,8 @@ static pthread_mutex_t eos_lock = PTHREAD_MUTEX_INITIALIZER;
 static const sph_eos_type *eos_user[EOS_USER_MAX];
 static size_t eos_user_count;
 
-/* snprintf into a caller buffer that may be NULL / empty. */
-#define EOS_ERR(...)                              \
-    do {                                          \
-        if (err && errlen)                        \
-            snprintf(err, errlen, __VA_ARGS__);   \
-    } while (0)
+/* message_set into the caller's optional buffer err / errlen. */
+#define EOS_ERR(...) message_set(err, errlen, __VA_ARGS__)
 
 /* Registry keys share the vocabulary of the TOML files and the Python
  * front end, so they are restricted like kernel names: [a-z0-9_]+. */

@@ -29,7 +29,6 @@
  * samples it once per simulation like any kernel (kernel_sampled.c).
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,6 +36,7 @@
 #include "sph/sph.h"
 #include "sph/sph_plugin.h"
 #include "kernels/kernel_registry.h"
+#include "message.h"
 
 #define PI 3.14159265358979323846
 
@@ -56,20 +56,6 @@ typedef struct tabulated {
     tabulated_data data;
 } tabulated;
 
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static void set_message(char *err, size_t errlen, const char *fmt, ...);
-
-static void set_message(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || errlen == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- evaluation ------------------------------------------------------------ */
 
@@ -213,7 +199,7 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
     if (out)
         *out = NULL;
     if (!name || !f || !out) {
-        set_message(err, errlen, "sph_kernel_tabulated_new: %s is NULL",
+        message_set(err, errlen, "sph_kernel_tabulated_new: %s is NULL",
                     !name ? "name" : !f ? "the sample array f" : "out");
         return SPH_ERR_NULL;
     }
@@ -227,12 +213,12 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
     if ((rc = kernel_table_check(&stub, err, errlen)) != SPH_OK)
         return rc;
     if (!(support > 0.0) || !isfinite(support)) {
-        set_message(err, errlen, "kernel '%s': support must be finite and > 0, got %g", name,
+        message_set(err, errlen, "kernel '%s': support must be finite and > 0, got %g", name,
                     support);
         return SPH_ERR_TABLE;
     }
     if (nsamples < 4 || nsamples > SPH_KERNEL_TABULATED_MAX_SAMPLES) {
-        set_message(err, errlen,
+        message_set(err, errlen,
                     "kernel '%s': need 4 to %d samples of f on [0, support] (the cubic spline "
                     "needs 4), got %zu",
                     name, SPH_KERNEL_TABULATED_MAX_SAMPLES, nsamples);
@@ -240,7 +226,7 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
     }
     for (i = 0; i < nsamples; i++)
         if (!isfinite(f[i])) {
-            set_message(err, errlen, "kernel '%s': sample %zu (R = %g) is %g, want a finite value",
+            message_set(err, errlen, "kernel '%s': sample %zu (R = %g) is %g, want a finite value",
                         name, i, support * (double)i / (double)(nsamples - 1), f[i]);
             return SPH_ERR_TABLE;
         }
@@ -255,7 +241,7 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
     if (!t || !M || !t->data.coef || !t->data.name) {
         free(M);
         tabulated_destroy(t);
-        set_message(err, errlen, "kernel '%s': out of memory for %zu samples", name, nsamples);
+        message_set(err, errlen, "kernel '%s': out of memory for %zu samples", name, nsamples);
         return SPH_ERR_NOMEM;
     }
     memcpy(t->data.name, name, strlen(name) + 1);
@@ -291,7 +277,7 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
         double integral = surface[d] * I[d]; /* int f dV over the unit-h ball */
         double norm = 1.0 / integral;
         if (!(integral > 0.0) || !isfinite(norm)) {
-            set_message(err, errlen,
+            message_set(err, errlen,
                         "kernel '%s': the samples integrate to %g in %dD (int f dV), want > 0: "
                         "a kernel must have a positive integral",
                         name, integral, d + 1);
@@ -302,7 +288,7 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
         if (norms_expected && norms_expected[d] > 0.0) {
             double rel = fabs(norm / norms_expected[d] - 1.0);
             if (!(rel <= SPH_KERNEL_TABULATED_NORM_RTOL)) {
-                set_message(err, errlen,
+                message_set(err, errlen,
                             "kernel '%s': the samples integrate to %.10g in %dD (int f dV), "
                             "so norm = %.10g, but the expected norm is %.10g (relative "
                             "difference %.3g > %g): the samples do not describe that kernel "
@@ -321,7 +307,7 @@ SPH_API int sph_kernel_tabulated_new(const char *name, double support, size_t ns
     if (norms_out)
         for (d = 0; d < 3; d++)
             norms_out[d] = t->table.norm[d];
-    set_message(err, errlen, "%s", "");
+    message_set(err, errlen, "%s", "");
     *out = &t->table;
     return SPH_OK;
 }
