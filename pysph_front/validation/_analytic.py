@@ -10,6 +10,7 @@ import types
 import numpy as np
 
 from ..case_build import load_case, particles
+from ._format import figure, g, pct  # noqa: F401  (re-exported to the modules)
 
 FIELDS = ("position", "velocity", "mass", "density", "pressure", "temperature")
 
@@ -62,25 +63,8 @@ def kinetic(sim):
     return sim.diagnostics()["kinetic"]
 
 
-def g(x, digits=4):
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "nan"
-    return f"{x:.{digits}g}"
-
-
-def pct(x, digits=2):
-    if x is None or not math.isfinite(x):
-        return "nan"
-    return f"{100 * x:+.{digits}f}%"
-
-
 def order(e_coarse, e_fine, ratio=2.0):
     """Observed convergence order between two resolutions ratio apart."""
     if not (e_coarse > 0 and e_fine > 0):
         return float("nan")
     return math.log(e_coarse / e_fine) / math.log(ratio)
-
-
-def figure(w, h):
-    from ..plots import _figure
-    return _figure(w, h)

@@ -15,6 +15,7 @@ from .. import analysis
 from ..case_build import load_case
 from ..errors import SphError
 from ..tables import binodal
+from ._format import figure, g, pct  # noqa: F401  (re-exported to the modules)
 
 
 class CaseRun:
@@ -96,27 +97,6 @@ def drop_state(pos, mass, rho, T, a=2.0, b=0.5, k=1.0):
         rho_l = float("nan")
     return {**dm, "in_drop": sel, "T_drop": T_drop, "rho_liquid": rho_l,
             "bulk_over_liquid": dm["bulk_density"] / rho_l}
-
-
-# ---- formatting -------------------------------------------------------------
-
-def g(x, digits=4):
-    """A number with ``digits`` significant digits, 'nan' kept visible."""
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "nan"
-    return f"{x:.{digits}g}"
-
-
-def pct(x, digits=2):
-    """A relative deviation as a signed percentage."""
-    if x is None or not math.isfinite(x):
-        return "nan"
-    return f"{100 * x:+.{digits}f}%"
-
-
-def figure(w, h):
-    from ..plots import _figure
-    return _figure(w, h)
 
 
 def params_line(params, keys):

@@ -16,6 +16,7 @@ from .. import analysis
 from .. import analysis_surface as asf
 from .. import velocity
 from ..case_build import load_case
+from ._format import figure, g, pm  # noqa: F401  (re-exported to the modules)
 
 #: the bulk: particles within this fraction of the radius of the centre
 INNER = 0.5
@@ -180,31 +181,3 @@ def oscillate(sim, state, mode, amplitude, t_run, n_samples=200, axis=None):
     pa = np.array(pa)
     return {"t": np.array(t), "amplitude": np.array(a), "frame_axes": np.array(fa),
             "principal": pa, "deformation": asf.deformation(pa)}
-
-
-# ---- formatting -------------------------------------------------------------
-
-def g(x, digits=4):
-    """A number with ``digits`` significant digits ('nan' kept visible)."""
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "nan"
-    return f"{x:.{digits}g}"
-
-
-def pm(x, e, digits=2):
-    """'x +- e' with e to ``digits`` significant digits and x to match."""
-    if not (math.isfinite(x) and math.isfinite(e)) or e <= 0:
-        return g(x)
-    dec = max(0, digits - 1 - int(math.floor(math.log10(abs(e)))))
-    return f"{x:.{dec}f} ± {e:.{dec}f}"
-
-
-def pct(x, digits=1):
-    if x is None or not math.isfinite(x):
-        return "nan"
-    return f"{100 * x:+.{digits}f}%"
-
-
-def figure(w, h):
-    from ..plots import _figure
-    return _figure(w, h)
