@@ -172,42 +172,33 @@ def _pysph_eos_pressure(eos, params, n, rho, T, p, c):
         return obj._fail(exc)
 
 
+def _one_array(eos, what, label, inputs, out, n, params):
+    """The body of a single-output EOS callback: call the user's function on
+    views of the input arrays, check its result into `out`; 0, or 1 with the
+    exception kept for the caller (see _fail)."""
+    obj = _from_c(eos)
+    obj.calls[what] += 1
+    try:
+        res = obj.functions[what](*[_view(a, n, False) for a in inputs], **obj._kwargs(params))
+        obj._result(what, label, res, _view(out, n, True))
+        return 0
+    except BaseException as exc:  # noqa: B036 (re-raised by the caller)
+        return obj._fail(exc)
+
+
 @ffi.def_extern(error=1)
 def _pysph_eos_temperature(eos, params, n, rho, e, T):
-    obj = _from_c(eos)
-    obj.calls["temperature"] += 1
-    try:
-        res = obj.functions["temperature"](_view(rho, n, False), _view(e, n, False),
-                                           **obj._kwargs(params))
-        obj._result("temperature", "T", res, _view(T, n, True))
-        return 0
-    except BaseException as exc:  # noqa: B036
-        return obj._fail(exc)
+    return _one_array(eos, "temperature", "T", (rho, e), T, n, params)
 
 
 @ffi.def_extern(error=1)
 def _pysph_eos_energy(eos, params, n, rho, T, e):
-    obj = _from_c(eos)
-    obj.calls["energy"] += 1
-    try:
-        res = obj.functions["energy"](_view(rho, n, False), _view(T, n, False),
-                                      **obj._kwargs(params))
-        obj._result("energy", "e", res, _view(e, n, True))
-        return 0
-    except BaseException as exc:  # noqa: B036
-        return obj._fail(exc)
+    return _one_array(eos, "energy", "e", (rho, T), e, n, params)
 
 
 @ffi.def_extern(error=1)
 def _pysph_eos_cohesive(eos, params, n, rhoH, p_coh):
-    obj = _from_c(eos)
-    obj.calls["cohesive"] += 1
-    try:
-        res = obj.functions["cohesive"](_view(rhoH, n, False), **obj._kwargs(params))
-        obj._result("cohesive", "p_coh", res, _view(p_coh, n, True))
-        return 0
-    except BaseException as exc:  # noqa: B036
-        return obj._fail(exc)
+    return _one_array(eos, "cohesive", "p_coh", (rhoH,), p_coh, n, params)
 
 
 @ffi.def_extern(error=math.nan)
