@@ -896,10 +896,10 @@ int rates_compute(sph_sim *sim)
     if (c.two_step)
         for (int d = 0; d < dim; d++)
             halos_copy(sim, pa->q[d]);
-    if (c.cohesive) {
-        halos_copy(sim, pa->pc);
+    if (c.cohesive)
         halos_copy(sim, pa->pcr);
-    }
+    if (c.ac_alpha > 0) /* a partner's p_coh (zero without cohesion): conductivity only */
+        halos_copy(sim, pa->pc);
     if (c.as_eps > 0)
         halos_copy(sim, pa->R);
     if (c.av)
