@@ -19,6 +19,7 @@ typedef struct block_case {
     double av_alpha;       /* Monaghan artificial viscosity (beta = 2 alpha) and
                               Price artificial conductivity, same alpha */
     double energy_bound;   /* bound on max |E(t) - E(0)| / sum m |e|; measured 1e-7..5e-6 */
+    const char *eos;       /* NULL: the default vdw */
 } block_case;
 
 static sph_sim *make_block(const block_case *bc)
@@ -50,6 +51,8 @@ static sph_sim *make_block(const block_case *bc)
         m[i] = 1.0;
         T[i] = 0.3 + 0.1 * sin(0.7 * x);
     }
+    if (bc->eos)
+        CHECK_OK(sph_set_eos(sim, bc->eos));
     CHECK_OK(sph_set_param(sim, "h", 1.0));
     CHECK_OK(sph_set_param(sim, "eta", 1.0));
     CHECK_OK(sph_set_param(sim, "zeta", 0.1));
@@ -120,15 +123,17 @@ static void run(const block_case *bc, long steps)
 int main(void)
 {
     const block_case cases[] = {
-        {1, 24, "leapfrog", "none", "single_step", 0, 2e-5},
-        {2, 10, "leapfrog", "none", "single_step", 0, 2e-5},
-        {2, 10, "midpoint", "none", "single_step", 0, 2e-5},
-        {2, 10, "leapfrog", "none", "two_step", 0, 2e-5},
-        {2, 10, "leapfrog", "xy", "single_step", 0, 2e-5},
-        {3, 5, "leapfrog", "none", "single_step", 0, 2e-5},
-        {3, 5, "midpoint", "xyz", "two_step", 0, 2e-5},
-        {2, 10, "leapfrog", "none", "single_step", 1.0, 2e-5},
-        {3, 5, "leapfrog", "xyz", "none", 1.0, 2e-5},
+        {1, 24, "leapfrog", "none", "single_step", 0, 2e-5, NULL},
+        {2, 10, "leapfrog", "none", "single_step", 0, 2e-5, NULL},
+        {2, 10, "midpoint", "none", "single_step", 0, 2e-5, NULL},
+        {2, 10, "leapfrog", "none", "two_step", 0, 2e-5, NULL},
+        {2, 10, "leapfrog", "xy", "single_step", 0, 2e-5, NULL},
+        {3, 5, "leapfrog", "none", "single_step", 0, 2e-5, NULL},
+        {3, 5, "midpoint", "xyz", "two_step", 0, 2e-5, NULL},
+        {2, 10, "leapfrog", "none", "single_step", 1.0, 2e-5, NULL},
+        {3, 5, "leapfrog", "xyz", "none", 1.0, 2e-5, NULL},
+        /* without cohesion: the conductivity reads the halos' p_coh (zero) */
+        {2, 10, "leapfrog", "xy", "single_step", 1.0, 2e-5, "ideal_gas"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
         run(&cases[k], 400);
