@@ -7,10 +7,12 @@ Each module of pysph_front.validation (found by ``discover()``) runs its
 cases in ``WORK/<module>/`` and returns a Result (rows of the table,
 figures, text).  The report folder gets
 
-    README.md      one table of every row (case, quantity, law or paper
-                   claim, our value, error, within tolerance), the run
-                   times and the command that regenerates it, then one
-                   section per validation (its text and figures)
+    README.md      one table of every row (case, quantity, law or claim
+                   with its tolerance, our value, error, where the
+                   tolerance comes from, verdict: pass / fail / measured),
+                   the header's counts of each verdict, the run times and
+                   the command that regenerates it, then one section per
+                   validation (its text and figures)
     *.png          the figures, copied from the run folders as
                    <module>_<name>.png
     results.json   the same rows and times, for scripts and tests
@@ -25,7 +27,8 @@ other validations keep their sections, rows, texts and figures, the README
 and results.json are written again with every section in report order, and
 the header counts and the total run time (the sum of the sections' times)
 cover them all.  Without such a report (none, or the other mode) only the
-named sections are written, as without --only.
+named sections are written, as without --only.  A report written before rows carried verdicts (rows with
+an "ok" flag) is not merged: --only then writes the named sections alone.
 """
 import dataclasses
 import json
@@ -37,10 +40,14 @@ import sys
 import time
 import traceback
 
-from .validation import Result, Row, discover
+from .validation import BASES, FAIL, MEASURED, PASS, Result, Row, VERDICTS, discover
 
 #: the columns of the report table
-COLUMNS = ("case", "quantity", "law or paper claim", "ours", "error", "ok")
+COLUMNS = ("case", "quantity", "law or claim, with its tolerance", "ours", "error",
+           "tolerance from", "verdict")
+
+#: how the verdict column reads
+VERDICT_CELL = {PASS: "pass", FAIL: "**fail**", MEASURED: "measured"}
 
 
 class UnknownValidation(ValueError):
@@ -64,7 +71,7 @@ def format_table(rows):
     for r in rows:
         r = r if isinstance(r, dict) else dataclasses.asdict(r)
         cells = [r["case"], r["quantity"], r["law"], r["ours"], r["error"],
-                 "yes" if r.get("ok", True) else "**no**"]
+                 r["basis"] or "-", VERDICT_CELL[r["verdict"]]]
         lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return "\n".join(lines)
 
@@ -91,11 +98,11 @@ def run_validation(mod, mode, work, log=print):
         res.rows = [_normalised(r) for r in res.rows]
         if not res.rows:
             res.rows = [Row(name, "validation rows", "at least one row", "none",
-                            "validate() returned no rows", ok=False)]
+                            "validate() returned no rows", FAIL, "claim")]
     except Exception as exc:  # one broken validation must not hide the others
         tb = traceback.format_exc()
         res = Result(rows=[Row(name, "validation run", "runs to the end", "failed",
-                               f"{type(exc).__name__}: {exc}", ok=False)],
+                               f"{type(exc).__name__}: {exc}", FAIL, "claim")],
                      text=f"**The validation failed**:\n\n```\n{tb}```\n")
     seconds = time.perf_counter() - t0
     if not res.seconds:
@@ -105,12 +112,34 @@ def run_validation(mod, mode, work, log=print):
 
 
 def _normalised(row):
-    """A Row of plain str cells and a plain bool (validations may hand numpy
-    scalars or numbers; results.json and the table want text)."""
+    """A Row of plain str cells (validations may hand numpy scalars or
+    numbers; results.json and the table want text).  A dict without a
+    verdict (or with an unknown one) raises: no row passes by default."""
     if isinstance(row, dict):
         row = Row(**row)
     return Row(*(str(getattr(row, f)) for f in ("case", "quantity", "law", "ours", "error")),
-               ok=bool(row.ok))
+               verdict=str(row.verdict), basis=str(row.basis))
+
+
+def verdict_counts(rows):
+    """{verdict: count} over every verdict (zeros included), and {basis:
+    count} of the pass rows."""
+    counts = {v: sum(1 for r in rows if r.verdict == v) for v in VERDICTS}
+    bases = {b: sum(1 for r in rows if r.verdict == PASS and r.basis == b) for b in BASES}
+    return counts, bases
+
+
+def counts_sentence(rows):
+    """'192 rows: 138 pass, 12 fail, 42 measured' with what the passes
+    were judged against."""
+    counts, bases = verdict_counts(rows)
+    text = (f"{len(rows)} rows: {counts[PASS]} pass, {counts[FAIL]} fail, "
+            f"{counts[MEASURED]} measured")
+    if counts[PASS]:
+        text += (f" (the passes: {bases['law']} against a physics law, {bases['claim']} "
+                 f"against a claim of the paper or CASES.md, {bases['regression']} within a "
+                 "regression bound fitted to libsph's own runs)")
+    return text
 
 
 def copy_figures(name, res, out):
@@ -160,14 +189,18 @@ def render(sections, mode, command, total_seconds, version=""):
     """README.md text.  sections: [(module name, title, Result, seconds,
     figure names)]."""
     rows = [r for _, _, res, _, _ in sections for r in res.rows]
-    n_bad = sum(1 for r in rows if not r.ok)
     out = ["# libsph validation report", "",
            f"Every case of the seed paper (Yang, Liu & Peng 2014) and every law it must "
            f"obey, with our measured value next to it.  Mode **{mode}**"
            + (" (small drops, short runs: a smoke test of the numbers; the full report "
               "quotes the resolutions the case files document)" if mode == "quick" else "")
-           + f"; {len(rows)} rows, {len(rows) - n_bad} within the tolerance their "
-           f"validation justifies, {n_bad} outside it (see the sections below).", "",
+           + f"; {counts_sentence(rows)}.  **pass** / **fail**: the measured value "
+           "against the law or claim at the tolerance its row states; **measured**: a "
+           "number reported for information, with no law to compare it with (the sections "
+           "below say what disagrees and why).  The column \"tolerance from\" says whether "
+           "a pass / fail row is judged by a physics law, a claim of the paper or CASES.md, "
+           "or a regression bound (a band fitted to libsph's own runs: it guards against "
+           "change, not against the law).", "",
            "Regenerate (from the repository root, with pysph_front importable):", "",
            f"    {command:<27s} # this report ({_fmt_seconds(total_seconds)} here)",
            f"    {_other_mode(command, mode):<27s} # "

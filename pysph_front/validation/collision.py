@@ -47,7 +47,7 @@ from ..case_build import load_case
 from ..errors import SphError
 from ..simulation import Simulation
 from ..tables import kernel_info
-from . import Result, Row
+from . import CLAIM, LAW, MEASURED, Result, Row, judged
 
 TITLE = "Binary drop collisions: coalescence at low We, separation at high We"
 ORDER = 60
@@ -278,8 +278,7 @@ def collide(spec, drop, speed=None, start="relaxed", t_end=None, label=None, sig
 def plan(mode):
     """[(label, case, overrides, speed or None (the case's), start, t_end
     or None (the case's), expected outcome or None)] of a mode.  The
-    expected outcome is the paper's claim the run tests (None: reported,
-    no claim asserted)."""
+    expected outcome is the paper's claim the run tests."""
     lo, t_lo = case_value(HEADON, "particles", "speed"), case_value(HEADON, "run", "t_end")
     hi, t_hi = case_value(OFFCENTER, "particles", "speed"), case_value(OFFCENTER, "run", "t_end")
     runs = [("head-on, low We", HEADON, {}, None, "relaxed", None, ac.COALESCENCE),
@@ -287,7 +286,7 @@ def plan(mode):
             ("off-centre, low We", OFFCENTER, {}, lo, "relaxed", t_lo, ac.COALESCENCE)]
     if mode == "full":
         r6 = {"particles.radius": 6.0, "particles.offset": 5.8}
-        runs += [("head-on, high We", HEADON, {}, hi, "relaxed", 1.25 * t_hi, None),
+        runs += [("head-on, high We", HEADON, {}, hi, "relaxed", 1.25 * t_hi, ac.SEPARATION),
                  ("head-on, 1.25 x high U, av_alpha = 0.2", HEADON, {"physics.av_alpha": 0.2},
                   1.25 * hi, "relaxed", 1.25 * t_hi, ac.SEPARATION),
                  ("head-on, 2 x low U", HEADON, {}, 2 * lo, "relaxed", t_lo, ac.COALESCENCE),
@@ -374,7 +373,7 @@ def rows_of(result):
     rows = [Row("collision", "surface tension used for We",
                 "measured (Laplace law" + (" at the collision settings)" if at else ")"),
                 f"{sig:.3g} +- {sig_err:.2g}", f"from {source}; We uncertain by "
-                f"{100 * sig_err / sig:.0f}%", True)]
+                f"{100 * sig_err / sig:.0f}%", MEASURED)]
     for run in result["runs"]:
         case = f"{run['case']} ({run['label']})"
         q = (f"outcome (drops after the collision) at We = {_fmt(run['We'])}, "
@@ -382,34 +381,34 @@ def rows_of(result):
         expect = run["expect"]
         got = run["outcome"]["outcome"]
         ours = describe_outcome(run)
-        if expect is None:
-            law = "separation at high We (paper; reflexive separation when head-on)"
-            verdict = ("agrees" if got == ac.SEPARATION else
-                       "disagrees at this We (reported, not asserted): see the text and the "
-                       "av_alpha run at higher We")
-            ok = True       # reported, no claim asserted (see the text)
+        if expect == ac.COALESCENCE:
+            law = "coalescence at low We (paper)"
+        elif run["B"] == 0:
+            law = "reflexive separation at high We, head-on (paper)"
         else:
-            law = ("coalescence at low We" if expect == ac.COALESCENCE
-                   else "separation at high We (stretching separation, B ~ 0.5)")
-            ok = (got == expect and run["outcome"]["settled"]
-                  and run["status"].startswith(("finished", "stopped")))
-            verdict = "agrees" if ok else f"disagrees: {got}"
-        rows.append(Row(case, q, law, ours, verdict, ok))
+            law = f"stretching separation at high We, B = {run['B']:.2f} (paper)"
+        ok = (got == expect and run["outcome"]["settled"]
+              and run["status"].startswith(("finished", "stopped")))
+        verdict = "agrees" if ok else f"disagrees: {got} (see the text)"
+        rows.append(Row(case, q, law, ours, verdict, judged(ok), CLAIM))
     for run in result["runs"]:
         if run["label"] not in ("head-on, low We", "off-centre, high We"):
             continue
         case = f"{run['case']} ({run['label']})"
         rows.append(Row(case, "momentum drift max|P(t) - P(0)| / sum m|u(0)|",
                         "conserved (antisymmetric pair forces): round-off",
-                        f"{run['dP']:.1e}", f"tolerance {TOL_P:.0e}", run["dP"] < TOL_P))
+                        f"{run['dP']:.1e}", f"tolerance {TOL_P:.0e}", judged(run["dP"] < TOL_P),
+                        LAW))
         rows.append(Row(case, "energy drift max|E(t) - E(0)| / |E(0)| (no thermostat)",
                         "conserved up to the time-integration error",
                         f"{run['dE']:.1e} ({run['dE_K']:.1e} of the initial kinetic energy)",
-                        f"tolerance {TOL_E:.0e}", run["dE"] < TOL_E))
+                        f"tolerance {TOL_E:.0e}", judged(run["dE"] < TOL_E), LAW))
+        heated = run["T1"] > run["T0"] and run["K_lost"] > 0
         rows.append(Row(case, "mean temperature before -> after; kinetic energy dissipated",
-                        "viscous heating: the collision's kinetic energy ends as heat",
+                        "viscous heating (dissipation >= 0): T rises and the kinetic energy "
+                        "falls (no thermostat)",
                         f"{run['T0']:.3f} -> {run['T1']:.3f}; {100 * run['K_lost']:.0f}% of K",
-                        "n/a (measured)", True))
+                        "as the law" if heated else "not as the law", judged(heated), LAW))
     return rows
 
 
@@ -547,7 +546,9 @@ def text_of(result, mode):
         lines[-1] += (f"  Head-on at We = {hi['We']:.3g} without artificial viscosity: "
                       f"{hi['outcome']['outcome']} ({history_text(hi)}): the sheet retracts "
                       "and the elongated drop does not pinch off; the cohesive attraction "
-                      "(range 2H = 4, half the drop radius) holds it together.")
+                      "(range 2H = 4, half the drop radius) holds it together"
+                      + (": its row fails against the paper's claim."
+                         if hi["outcome"]["outcome"] != ac.SEPARATION else "."))
     if av is not None:
         lines[-1] += (f"  With artificial viscosity (av_alpha = 0.2, which lets U = "
                       f"{av['U']:g} survive the first contact) at We = {av['We']:.3g}: "

@@ -25,7 +25,7 @@ from .. import analysis_fields as af
 from .. import shapes, velocity
 from ..errors import SphError
 from ..simulation import Simulation
-from . import Result, Row
+from . import LAW, Result, Row, judged
 from ._drop_runs import figure, g, run_case
 
 TITLE = "Conservation: momentum and energy without thermostat"
@@ -144,16 +144,16 @@ def validate(mode, out_dir):
         tail = "" if run.finished else f" ({run.status.split(':')[0]})"
         rows.append(Row(label, f"momentum drift max|P - P0| / sum m|u|, t <= {t:g}{tail}",
                         f"conserved to round-off (< {TOL_P:g})", f"{dP:.2e}",
-                        f"{dP:.1e}", dP < TOL_P))
+                        f"{dP:.1e}", judged(dP < TOL_P), LAW))
         rows.append(Row(label, f"energy drift max|E - E0| / |E0|, t <= {t:g}{tail}",
                         f"conserved up to the time-integration error (< {TOL_E:g})",
-                        f"{dE:.2e}", f"{dE:.1e}", dE < TOL_E and run.finished))
+                        f"{dE:.2e}", f"{dE:.1e}", judged(dE < TOL_E and run.finished), LAW))
         n = getattr(run, "n", None)
         text.append(f"| {label} | {setup} | {t:g} | {n} | {dP:.2e} | {dE:.2e} | {dEf:+.2e} | "
                     f"{run.status.split(':')[0]} | {run.seconds:.0f} s |")
     rows.append(Row("drop2d", f"energy drift at dt = 0.01 over dt = 0.005 (t <= {t_ord:g})",
-                    "4 (leapfrog: second order)", g(ratio, 3), f"{ratio / 4 - 1:+.0%}",
-                    2.5 < ratio < 6.0))
+                    "4 (leapfrog: second order); 2.5 to 6", g(ratio, 3),
+                    f"{ratio / 4 - 1:+.0%}", judged(2.5 < ratio < 6.0), LAW))
     text += ["", f"Order of the integration: drop2d without thermostat to t = {t_ord:g}: max "
              f"energy drift {order[0][1]:.3e} at dt = 0.01, {order[1][1]:.3e} at dt = 0.005 "
              f"(ratio {ratio:.2f}; 4 for a second-order scheme)."]

@@ -21,15 +21,16 @@ kernel, h = 1.3 dx, PySPH's XSPH eps = 0.5): max-y error -1.98%, -1.03%,
 -0.55% at dx = 0.05, 0.025, 0.0125, i.e. -0.40, -0.41, -0.44 dx (order
 0.94, 0.90); with alpha = 0 the error is +0.03% at dx = 0.025.  Without
 XSPH (before the case matched PySPH's) it was -1.81%, -0.91%, -0.47%
-(-0.37 dx).  The tolerance is |error| <= 0.5 dx (set from the run
-without XSPH, 35% above its constant; 14% above the finest run now).
+(-0.37 dx).  The tolerance |error| <= 0.5 dx is a regression bound (set
+from libsph's run without XSPH, 35% above its constant; 14% above the
+finest run now), labelled so in the report.
 """
 import math
 
 import numpy as np
 
 from .. import tables
-from . import Result, Row
+from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, initial_positions, order, pct, run
 
 TITLE = "Elliptical drop (Monaghan 1994): semi-major axis against the ODE"
@@ -39,7 +40,8 @@ CASE = "elliptical_drop"
 T_END = 0.0076
 #: steps at dx = 0.025 (c dt / h = 0.29 at c + |u| = 1550); scaled with dx
 STEPS_AT_0025 = 1250
-#: |error of max y| <= TOL_PER_DX * dx (first order; measured 0.37)
+#: regression bound: |error of max y| <= TOL_PER_DX * dx (first order through the
+#: artificial viscosity; a band over libsph's own runs: see the docstring), not a law
 TOL_PER_DX = 0.5
 
 
@@ -120,23 +122,25 @@ def validate(mode, out_dir):
         tol = TOL_PER_DX * dx
         rows.append(Row(CASE, f"semi-major axis, max y, at t = {T_END} (dx = {dx:g}, "
                         f"N = {r.n}, alpha = 0.1)",
-                        f"ODE: 1/a = {M['exact']:.5f}; |error| <= 0.5 dx = {100 * tol:.2f}% "
-                        "(first order: AV)", f"{M['max_y']:.5f}", pct(M["err_max_y"]),
-                        abs(M["err_max_y"]) <= tol))
+                        f"ODE: 1/a = {M['exact']:.5f}; regression: |error| <= "
+                        f"{TOL_PER_DX:g} dx = {100 * tol:.2f}% (first order: AV)",
+                        f"{M['max_y']:.5f}", pct(M["err_max_y"]),
+                        judged(abs(M["err_max_y"]) <= tol), REGRESSION))
         rows.append(Row(CASE, f"semi-major axis from <y^2> (dx = {dx:g})",
-                        f"ODE: {M['exact']:.5f}; |error| <= 0.5 dx", f"{M['moment']:.5f}",
-                        pct(M["err_moment"]), abs(M["err_moment"]) <= tol))
+                        f"ODE: {M['exact']:.5f}; regression: |error| <= {TOL_PER_DX:g} dx",
+                        f"{M['moment']:.5f}", pct(M["err_moment"]),
+                        judged(abs(M["err_moment"]) <= tol), REGRESSION))
     e = [abs(res[("alpha0.1", dx)]["err_max_y"]) for dx in dxs]
     for (d1, e1), (d2, e2) in zip(zip(dxs, e), zip(dxs[1:], e[1:])):
         p = order(e1, e2, d1 / d2)
         rows.append(Row(CASE, f"convergence order of the max-y error, dx = {d1:g} -> {d2:g}",
-                        "1 (artificial viscosity ~ h); 0.6 to 1.5", g(p, 3), "n/a",
-                        0.6 <= p <= 1.5))
+                        "1 (artificial viscosity ~ h); 0.6 to 1.5", g(p, 3), f"{p - 1:+.2f}",
+                        judged(0.6 <= p <= 1.5), LAW))
     M0 = res[("alpha0", no_av)]
     rows.append(Row(CASE, f"semi-major axis, max y, without artificial viscosity "
-                    f"(dx = {no_av:g})", f"ODE {M0['exact']:.5f}; |error| <= 0.5 dx",
-                    f"{M0['max_y']:.5f}", pct(M0["err_max_y"]),
-                    abs(M0["err_max_y"]) <= TOL_PER_DX * no_av))
+                    f"(dx = {no_av:g})", f"ODE {M0['exact']:.5f}; regression: |error| <= "
+                    f"{TOL_PER_DX:g} dx", f"{M0['max_y']:.5f}", pct(M0["err_max_y"]),
+                    judged(abs(M0["err_max_y"]) <= TOL_PER_DX * no_av), REGRESSION))
     r25 = runs[("alpha0.1", 0.025)]
     xs = xsph_estimate(r25.initial["position"], r25.initial["velocity"], 0.025, 1.3 * 0.025)
     # figure: the final particles against the exact ellipse, and the errors

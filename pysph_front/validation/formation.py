@@ -16,7 +16,7 @@ import numpy as np
 from .. import analysis
 from .. import analysis_fields as af
 from ..tables import binodal
-from . import Result, Row
+from . import CLAIM, LAW, MEASURED, Result, Row, judged
 from ._drop_runs import PHYSICS_KEYS, drop_state, figure, g, params_line, pct, run_case
 
 TITLE = "Drop formation: a square and a cube pull themselves into a round drop"
@@ -83,52 +83,54 @@ def rows_for(name, run, M):
     what = "area" if run.dim == 2 else "volume"
     if run.dim == 2:
         rows.append(Row(name, f"equilibrium radius R from the {what} of N m / rho_bulk",
-                        f"about {REF_RADIUS_2D} (CASES.md reference run)", g(R_A),
-                        pct(R_A / REF_RADIUS_2D - 1), abs(R_A / REF_RADIUS_2D - 1) < 0.03))
+                        f"about {REF_RADIUS_2D} (CASES.md reference run); within 3%", g(R_A),
+                        pct(R_A / REF_RADIUS_2D - 1),
+                        judged(abs(R_A / REF_RADIUS_2D - 1) < 0.03), CLAIM))
     else:
         rows.append(Row(name, f"equilibrium radius R from the {what} of N m / rho_bulk",
                         f"sphere of the cube's N = {run.n} particles (no paper value)",
-                        g(R_A), "n/a (defines R)", True))
+                        g(R_A), "n/a (defines R)", MEASURED))
     fac = "sqrt(2)" if run.dim == 2 else "sqrt(5/3)"
     rows.append(Row(name, f"radius from gyration, {fac} Rg", "= R for a uniform drop "
                     "(diffuse surface: a few % more; 5% tolerance)", g(R_g),
-                    pct(R_g / R_A - 1), abs(R_g / R_A - 1) < 0.05))
+                    pct(R_g / R_A - 1), judged(abs(R_g / R_A - 1) < 0.05), LAW))
     rows.append(Row(name, f"bulk density (r < R/2) at the final mean T = {M['T_drop']:.4f}",
                     f"binodal liquid density {M['rho_liquid']:.4f} within 1% (CASES.md)",
                     g(M["bulk_density"]), pct(M["bulk_over_liquid"] - 1),
-                    abs(M["bulk_over_liquid"] - 1) < 0.01))
+                    judged(abs(M["bulk_over_liquid"] - 1) < 0.01), LAW))
     T0 = run.params["thermostat_T"]
     rows.append(Row(name, "mean drop temperature", f"thermostat target {T0:g} (10%: the "
                     "contraction heats, the thermostat relaxes with tau = 5)",
-                    g(M["T_drop"]), pct(M["T_drop"] / T0 - 1), abs(M["T_drop"] / T0 - 1) < 0.1))
+                    g(M["T_drop"]), pct(M["T_drop"] / T0 - 1),
+                    judged(abs(M["T_drop"] / T0 - 1) < 0.1), CLAIM))
     spread0 = _initial_roundness(run)
     rows.append(Row(name, "roundness: std / mean of the outermost radius per direction",
                     f"round: below {ROUND} (initial block {spread0:.3f}; a lattice "
                     f"{'disc' if run.dim == 2 else 'sphere'} 0.015)",
                     g(M["boundary_spread"], 3), f"{M['boundary_spread'] / spread0:.2f} x initial",
-                    M["boundary_spread"] < ROUND))
+                    judged(M["boundary_spread"] < ROUND), CLAIM))
     rows.append(Row(name, "drops (components linked at 1.5 median spacings)",
                     f"1 drop holding all {run.n} particles", f"{M['drop_count']} "
                     f"({M['n_drop']} particles)", f"{run.n - M['n_drop']} shed",
-                    M["drop_count"] == 1 and M["n_drop"] == run.n))
+                    judged(M["drop_count"] == 1 and M["n_drop"] == run.n), CLAIM))
     rows.append(Row(name, "clustered fraction (nearest neighbour < 0.5 median nn)",
                     "0 (hyperbolic kernel: no pairing)", g(M["clustered_fraction"], 3),
                     f"{M['clustered_fraction'] * run.n:.0f} particles",
-                    M["clustered_fraction"] == 0.0))
+                    judged(M["clustered_fraction"] == 0.0), CLAIM))
     rows.append(Row(name, "min pair distance / median nn distance",
                     f">= {REF_MIN_PAIR} (CASES.md reference run)",
                     g(M["min_pair_over_median"], 3), pct(M["min_pair_over_median"] / REF_MIN_PAIR
                                                          - 1),
-                    M["min_pair_over_median"] >= REF_MIN_PAIR))
+                    judged(M["min_pair_over_median"] >= REF_MIN_PAIR), CLAIM))
     rows.append(Row(name, "min nn distance / median nn, below the outermost layer",
                     f">= {REF_MIN_PAIR} (CASES.md reference run, for all particles)",
                     g(M["nn_inner_min"], 3), pct(M["nn_inner_min"] / REF_MIN_PAIR - 1),
-                    M["nn_inner_min"] >= REF_MIN_PAIR))
+                    judged(M["nn_inner_min"] >= REF_MIN_PAIR), CLAIM))
     rows.append(Row(name, "SPH density of the outermost particle layer / bulk",
                     "no paper value (the seed paper: summation density under-estimates at "
                     "a free surface; continuity density here)", g(M["surface_density"]
                                                            / M["bulk_density"], 3),
-                    "n/a (measured)", True))
+                    "n/a (measured)", MEASURED))
     return rows
 
 

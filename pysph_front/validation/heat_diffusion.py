@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from . import Result, Row
+from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, pct, run
 
 TITLE = "Heat diffusion (1D step, 2D Gaussian): both heat-flux forms against the analytic solution"
@@ -154,9 +154,10 @@ def validate(mode, out_dir):
         what = "1D step, t = 10" if kind == "1d" else "2D Gaussian, t = 3.2"
         rows.append(Row(CASES[kind][0], f"{form}: max |T - T_exact| / contrast ({what}, "
                         f"N = {N}{'^2' if kind == '2d' else ''})",
-                        f"analytic; <= {tol:.2g} (1.35 x {law_text(kind, form)})",
+                        f"analytic; regression: <= {tol:.2g} (1.35 x the fitted error law "
+                        f"{law_text(kind, form)})",
                         g(r.M["linf"], 3), f"{r.M['linf'] / tol:.2f} x tolerance",
-                        r.M["linf"] <= tol))
+                        judged(r.M["linf"] <= tol), REGRESSION))
     for kind in ("1d", "2d"):
         for form in FORMS:
             N = Ns[kind][-1]
@@ -164,7 +165,7 @@ def validate(mode, out_dir):
             rows.append(Row(CASES[kind][0], f"{form}: fitted diffusivity chi_eff / chi "
                             f"(N = {N}{'^2' if kind == '2d' else ''})",
                             f"1; lattice bias at h = 1.2 dx within {100 * CHI_TOL:.0f}%",
-                            f"{c:.4f}", pct(c - 1), abs(c - 1) <= CHI_TOL))
+                            f"{c:.4f}", pct(c - 1), judged(abs(c - 1) <= CHI_TOL), LAW))
     path = out_dir / "heat_diffusion.png"
     _figure(path, runs, Ns)
     text = ["`sph run heat_diffusion` (1D step) / `sph run heat_diffusion2d` (2D Gaussian); the "

@@ -17,7 +17,7 @@ neighbourhood is full).
 import numpy as np
 
 from .. import analysis_fields as af
-from . import Result, Row
+from . import CLAIM, LAW, MEASURED, Result, Row, judged
 from ._drop_runs import drop_state, figure, g, pct, run_case
 
 TITLE = "Heat flux: single-step vs two-step, temperature-field smoothness"
@@ -64,27 +64,27 @@ def validate(mode, out_dir):
         r = res[form]
         rows.append(Row(f"drop2d, {form}", f"T roughness S, mean over t <= {T_CONTRACT:g}",
                         "(no value: compared below)", g(r["contract"]["S"], 3),
-                        "n/a (measured)", True))
+                        "n/a (measured)", MEASURED))
     ratio = one["contract"]["S"] / two["contract"]["S"]
     rows.append(Row("drop2d_heatflux", "S(single-step) / S(two-step) during the contraction",
                     "< 1: single-step smoother (seed paper)", g(ratio, 3), pct(ratio - 1),
-                    ratio < 1))
+                    judged(ratio < 1), CLAIM))
     ratio_in = one["contract"]["S_inner"] / two["contract"]["S_inner"]
     rows.append(Row("drop2d_heatflux", "the same ratio in the interior (r < R - 2h)",
                     "< 1: single-step smoother (seed paper)", g(ratio_in, 3), pct(ratio_in - 1),
-                    ratio_in < 1))
+                    judged(ratio_in < 1), CLAIM))
     ratio_f = one["final"]["S"] / two["final"]["S"]
     rows.append(Row("drop2d_heatflux", f"S(single-step) / S(two-step) at t = {t_end:g}",
                     "< 1: single-step smoother (seed paper)", g(ratio_f, 3), pct(ratio_f - 1),
-                    ratio_f < 1))
+                    judged(ratio_f < 1), CLAIM))
     dR = two["final"]["R"] / one["final"]["R"] - 1
     rows.append(Row("drop2d_heatflux", "radius, two-step vs single-step",
-                    "the same drop (heat flux form changes T, not the equilibrium)",
-                    g(two["final"]["R"]), pct(dR), abs(dR) < 0.01))
+                    "the same drop (heat flux form changes T, not the equilibrium); "
+                    "within 1%", g(two["final"]["R"]), pct(dR), judged(abs(dR) < 0.01), LAW))
     db = two["final"]["bulk_over_liquid"] - 1
     rows.append(Row("drop2d_heatflux", "two-step: bulk density vs binodal at the final T",
                     "within 1% (CASES.md)", g(two["final"]["bulk_over_liquid"], 4), pct(db),
-                    abs(db) < 0.01))
+                    judged(abs(db) < 0.01), LAW))
 
     fig = figure(17, 4.2)
     ax1, ax2, ax3, ax4 = fig.subplots(1, 4)

@@ -20,7 +20,7 @@ from .. import analysis
 from .. import analysis_fields as af
 from ..errors import SphError
 from ..tables import binodal
-from . import Result, Row
+from . import CLAIM, Result, Row, judged
 from ._drop_runs import figure, g, run_case
 
 TITLE = "Tensile instability: cubic spline, cubic spline + artificial stress, hyperbolic"
@@ -39,7 +39,8 @@ RUNS = (
 )
 #: CASES.md: "roughly a fifth to a quarter" paired at h = 1.0 and 1.2
 CLAIM_RANGE = (0.20, 0.25)
-#: clustering means more than this fraction (CASES.md metric)
+#: clustering means more than this fraction (CASES.md metric): the
+#: hyperbolic-vs-cubic comparison row and the paired-fraction rows
 CLUSTERS = 0.10
 LIQUID_SPACING = (1 / 1.894) ** 0.5      # (m / rho_l)^(1/2) at T = 0.2
 #: drops: particles linked at this many bulk spacings.  Not CASES.md's 1.5
@@ -73,7 +74,15 @@ def _sample(sim):
                   sim.field("temperature"))
 
 
+def _stable(label):
+    """Runs that must not pair: the hyperbolic kernel, and the cubic spline
+    at h = 0.8 (CASES.md)."""
+    return label.startswith("hyperbolic") or "h = 0.8" in label
+
+
 def _claim(label):
+    """(the claim on the clustered fraction, its test or None for the
+    artificial-stress run, which is judged against the cubic spline)."""
     if label.startswith("hyperbolic"):
         return "0: the hyperbolic kernel does not pair (seed paper)", \
             lambda f: f == 0.0
@@ -81,8 +90,9 @@ def _claim(label):
         return "Monaghan's remedy: less pairing than the cubic spline alone", None
     if "h = 0.8" in label:
         return "0 at h = 0.8 (CASES.md)", lambda f: f == 0.0
-    return (f"{CLAIM_RANGE[0]:g}-{CLAIM_RANGE[1]:g}: clusters at h = 1.0 and 1.2 (CASES.md)",
-            lambda f: f > CLUSTERS)
+    lo, hi = CLAIM_RANGE
+    return (f"{lo:g}-{hi:g}: clusters at h = 1.0 and 1.2 (CASES.md)",
+            lambda f: lo <= f <= hi)
 
 
 def _error(label, f):
@@ -117,28 +127,37 @@ def validate(mode, out_dir):
             good, err = ok(frac), _error(label, frac)
         tail = "" if run.finished else " (" + run.status.split(":")[0] + ")"
         rows.append(Row(name, f"{label}: clustered fraction (nn < 0.5 median nn){tail}",
-                        claim, g(frac, 3), err, good))
+                        claim, g(frac, 3), err, judged(bool(good)), CLAIM))
+        paired = M["paired_fraction"]
+        if _stable(label):
+            p_law, p_ok = "0: no tensile instability", paired == 0.0
+        elif "art. stress" in label:
+            ref = by["cubic_spline, h = 1"]["paired_fraction"]
+            p_law, p_ok = "less than the cubic spline alone (Monaghan's remedy)", paired < ref
+        else:
+            p_law, p_ok = (f"> {CLUSTERS:g}: the cubic spline pairs here (tensile "
+                           "instability, seed paper)"), paired > CLUSTERS
         rows.append(Row(name, f"{label}: paired fraction (nn < 0.5 bulk spacing "
-                        f"(m / rho_bulk)^(1/2))",
-                        "0 without tensile instability", g(M["paired_fraction"], 3),
-                        f"{M['paired_fraction'] * run.n:.0f} particles",
-                        (M["paired_fraction"] == 0.0) == (frac == 0.0)))
+                        f"(m / rho_bulk)^(1/2))", p_law, g(paired, 3),
+                        f"{paired * run.n:.0f} particles", judged(bool(p_ok)), CLAIM))
         one_drop = M["drop_count"] == 1 and M["n_shed"] == 0
-        hyp_run = label.startswith("hyperbolic")
+        if _stable(label):
+            d_law, d_ok = "1 / 0 (one round drop)", one_drop
+        else:
+            d_law = ("bell-shaped kernels cluster into clumps or blow away from the surface "
+                     f"(seed paper): clustered fraction > {CLUSTERS:g} or particles shed")
+            d_ok = frac > CLUSTERS or M["n_shed"] > 0
         rows.append(Row(name, f"{label}: drops (>= 10 particles, linked at {LINK:g} "
-                        "spacings) / particles shed",
-                        "1 / 0 (one round drop)" if hyp_run else "bell-shaped kernels cluster "
-                        "into clumps or blow away from the surface (seed paper)",
+                        "spacings) / particles shed", d_law,
                         f"{M['drop_count']} / {M['n_shed']}",
-                        f"largest {M['n_largest']} of {run.n}",
-                        one_drop or not hyp_run))
+                        f"largest {M['n_largest']} of {run.n}", judged(bool(d_ok)), CLAIM))
     hyp, cub = by["hyperbolic, h = 1"], by["cubic_spline, h = 1"]
     verdict = hyp["clustered_fraction"] == 0 and cub["clustered_fraction"] > CLUSTERS
     rows.append(Row("drop2d vs drop2d_kernels_cubic", "pairing: hyperbolic vs cubic_spline at "
                     "the same h = 1, H = 2", "hyperbolic none, cubic_spline clusters "
-                    "(seed paper)", f"{hyp['clustered_fraction']:.3g} vs "
+                    f"(clustered fraction > {CLUSTERS:g}; seed paper)", f"{hyp['clustered_fraction']:.3g} vs "
                     f"{cub['clustered_fraction']:.3g}", "as claimed" if verdict else
-                    "not as claimed", verdict))
+                    "not as claimed", judged(bool(verdict)), CLAIM))
 
     path = out_dir / "kernels_side_by_side.png"
     _figure(path, runs)
@@ -168,8 +187,9 @@ def _findings(runs, by):
            f"drop has no particle closer than half the median spacing (min pair / median "
            f"{hyp['min_pair_over_median']:.2f}), the cubic-spline drop "
            f"{cub['clustered_fraction']:.3f} by CASES.md's metric ("
-           + ("within" if CLAIM_RANGE[0] <= cub["clustered_fraction"] <= CLAIM_RANGE[1]
-              else "outside") + " its range of a fifth to a quarter)."]
+           + ("within its range of a fifth to a quarter)."
+              if CLAIM_RANGE[0] <= cub["clustered_fraction"] <= CLAIM_RANGE[1]
+              else "outside its range of a fifth to a quarter, so its row fails).")]
     if "cubic_spline, h = 1.2" in by:
         c12 = by["cubic_spline, h = 1.2"]
         lo, hi = CLAIM_RANGE
@@ -177,6 +197,13 @@ def _findings(runs, by):
         out.append(f"At h = 1.2 the fraction is {c12['clustered_fraction']:.3f}, {where} "
                    "CASES.md's range" + (" (above it)" if c12["clustered_fraction"] > hi
                                           else "") + ".")
+        if not all(lo <= by[k]["clustered_fraction"] <= hi for k in by
+                   if k.startswith("cubic_spline, h = 1")):
+            out.append("The cubic spline clusters here, as the seed paper says, but more "
+                       "than CASES.md's reference run: the rows that state CASES.md's range "
+                       "fail rather than widen it after the run.  The cause is not "
+                       "established: the reference implementation's pairing is one number "
+                       "per h, without a spread over runs to compare with.")
     out.append("CASES.md's metric under-counts once most particles have paired: the median "
                "nearest-neighbour distance is then itself a pair distance (cubic_spline, "
                f"h = 1: median {cub['median_nn']:.3f} against the bulk spacing "

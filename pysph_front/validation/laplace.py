@@ -38,7 +38,7 @@ import numpy as np
 
 from .. import analysis_surface as asf
 from ..errors import SphError
-from . import Result, Row
+from . import CLAIM, FAIL, LAW, MEASURED, Result, Row, judged
 from ._surface import figure, formed_drop, g, pm, run_cached, sample_static
 
 TITLE = "Laplace law: the pressure jump of static drops against 1/R, and sigma"
@@ -259,55 +259,63 @@ def rows_for(dim, r):
     R = [p["R"] for p in r["points"]]
     span = f"R = {min(R):.1f}-{max(R):.1f}, {len(R)} drops"
     linear = fit["chi2_red"] <= CHI2_MAX and fit["sigma"] > 0
-    rows = [Row(case, f"surface tension σ (slope of the mechanical dp vs 1/R; {span})", law,
+    rows = [Row(case, f"surface tension σ (slope of the mechanical dp vs 1/R; {span})",
+                f"{law}: σ measured (compared in the rows below)",
                 pm(fit["sigma"], fit["sigma_err"]),
                 f"relative uncertainty {fit['sigma_err'] / abs(fit['sigma']):.0%}"
-                if fit["sigma"] else "nan", ok=fit["sigma"] > 0)]
+                if fit["sigma"] else "nan", MEASURED)]
     if dim == 2:
         ref, ref_err, where = REF_SIGMA_2D
         dev = fit["sigma"] - ref
         comb = math.hypot(fit["sigma_err"], ref_err)
         rows.append(Row(case, "σ against CASES.md's reference",
-                        f"σ = {ref} ± {ref_err} ({where}, independent implementation)",
+                        f"σ = {ref} ± {ref_err} ({where}, independent implementation); "
+                        "within 2 combined standard errors",
                         pm(fit["sigma"], fit["sigma_err"]),
                         f"{dev / ref:+.0%} ({dev / comb:+.1f} combined σ)",
-                        ok=abs(dev) <= 2 * comb))
+                        judged(abs(dev) <= 2 * comb), CLAIM))
         fr = r.get("fit_ref_range")
         if fr:
             dev = fr["sigma"] - ref
             comb = math.hypot(fr["sigma_err"], ref_err)
             rows.append(Row(case, f"σ over CASES.md's radii only (R ≤ {REF_RMAX:g}, "
                             f"{fr['dof'] + 2} drops)",
-                            f"σ = {ref} ± {ref_err} ({where})",
+                            f"σ = {ref} ± {ref_err} ({where}); within 2 combined "
+                            "standard errors",
                             pm(fr["sigma"], fr["sigma_err"])
                             + f", p0 = {pm(fr['p0'], fr['p0_err'])}",
                             f"{dev / ref:+.0%} ({dev / comb:+.1f} combined σ)",
-                            ok=abs(dev) <= 2 * comb))
-    rows.append(Row(case, "linearity of dp in 1/R", "straight line within the errors",
+                            judged(abs(dev) <= 2 * comb), CLAIM))
+    rows.append(Row(case, "linearity of dp in 1/R", f"{law}: a straight line within the "
+                    f"errors, χ²/dof ≤ {CHI2_MAX:g} and σ > 0",
                     f"χ²/dof = {g(fit['chi2_red'], 3)}, R² = {g(fit['r2'], 4)}",
-                    f"χ²/dof ≤ {CHI2_MAX:g}: {'yes' if linear else 'no'}", ok=linear))
-    rows.append(Row(case, "intercept p0 (dp at 1/R = 0)", "0 (vacuum outside the drop)",
+                    f"χ²/dof ≤ {CHI2_MAX:g}: {'yes' if linear else 'no'}", judged(linear), LAW))
+    rows.append(Row(case, "intercept p0 (dp at 1/R = 0)", "0 (vacuum outside the drop); "
+                    "within 3 standard errors",
                     pm(fit["p0"], fit["p0_err"]),
                     f"{fit['p0'] / fit['p0_err']:+.1f} σ from 0" if fit["p0_err"] > 0 else "nan",
-                    ok=abs(fit["p0"]) <= 3 * fit["p0_err"]))
-    rows.append(Row(case, "σ from libsph's pressure field (bulk mean) instead", law,
+                    judged(bool(abs(fit["p0"]) <= 3 * fit["p0_err"])), LAW))
+    rows.append(Row(case, "σ from libsph's pressure field (bulk mean) instead",
+                    f"{law} fitted to the EOS pressure field: a diagnostic, not the stress the "
+                    "particles transmit (see text)",
                     pm(fe["sigma"], fe["sigma_err"]) + f", p0 = {g(fe['p0'], 3)}",
                     f"{(fe['sigma'] - fit['sigma']) / fit['sigma']:+.0%} against the "
-                    "mechanical σ (see text)", ok=True))
+                    "mechanical σ (see text)", MEASURED))
     return rows
 
 
 def dimension_row(f2, f3):
     """The 3D sigma against the 2D one (fits of the mechanical dp): the same
-    vdW fluid and interface, so sigma should hardly depend on dimension;
-    a comparison, not a pass / fail criterion."""
+    vdW fluid and interface, so sigma should hardly depend on dimension:
+    judged within two combined standard errors."""
     dev = f3["sigma"] - f2["sigma"]
     comb = math.hypot(f3["sigma_err"], f2["sigma_err"])
     return Row(CASES[3], "σ (3D) against σ (2D, same physics and T)",
-               f"about equal: σ_2D = {pm(f2['sigma'], f2['sigma_err'])}",
+               f"about equal: σ_2D = {pm(f2['sigma'], f2['sigma_err'])}; within 2 combined "
+               "standard errors",
                pm(f3["sigma"], f3["sigma_err"]),
                f"{dev / f2['sigma']:+.0%} ({dev / comb:+.1f} combined σ)" if comb > 0 else "nan",
-               ok=True)
+               judged(bool(comb > 0 and abs(dev) <= 2 * comb)), CLAIM)
 
 
 def collision_rows(c, ref=None):
@@ -317,8 +325,8 @@ def collision_rows(c, ref=None):
     R = [p["R"] for p in c["points"]]
     if fit is None:
         return [Row(COLLISION_LABEL, "surface tension σ (slope of the mechanical dp vs 1/R)",
-                    "dp = p0 + σ/R", f"{len(R)} drop(s) formed", "fewer than 3 radii: no fit",
-                    ok=False)]
+                    "dp = p0 + σ/R: a fit needs at least 3 radii", f"{len(R)} drop(s) formed",
+                    "fewer than 3 radii: no fit", FAIL, LAW)]
     span = f"R = {min(R):.1f}-{max(R):.1f}, {len(R)} drops"
     linear = fit["chi2_red"] <= CHI2_MAX and fit["sigma"] > 0
     err = (f"relative uncertainty {fit['sigma_err'] / abs(fit['sigma']):.0%}"
@@ -326,12 +334,14 @@ def collision_rows(c, ref=None):
     if ref is not None and fit["sigma"] > 0:
         err += f"; {(fit['sigma'] - ref['sigma']) / ref['sigma']:+.0%} against T = 0.2, short"
     return [Row(COLLISION_LABEL, "surface tension σ for the collisions' We (slope of the "
-                f"mechanical dp vs 1/R; relaxed lattice discs, {span})", "dp = p0 + σ/R",
+                f"mechanical dp vs 1/R; relaxed lattice discs, {span})",
+                "dp = p0 + σ/R: σ measured (the collisions' We use it)",
                 pm(fit["sigma"], fit["sigma_err"]) + f", p0 = {pm(fit['p0'], fit['p0_err'])}",
-                err, ok=fit["sigma"] > 0),
-            Row(COLLISION_LABEL, "linearity of dp in 1/R", "straight line within the errors",
+                err, MEASURED),
+            Row(COLLISION_LABEL, "linearity of dp in 1/R", "dp = p0 + σ/R: a straight line "
+                f"within the errors, χ²/dof ≤ {CHI2_MAX:g} and σ > 0",
                 f"χ²/dof = {g(fit['chi2_red'], 3)}, R² = {g(fit['r2'], 4)}",
-                f"χ²/dof ≤ {CHI2_MAX:g}: {'yes' if linear else 'no'}", ok=linear)]
+                f"χ²/dof ≤ {CHI2_MAX:g}: {'yes' if linear else 'no'}", judged(linear), LAW)]
 
 
 def _collision_text(mode, c):

@@ -29,7 +29,7 @@ import time
 import numpy as np
 
 from .. import analysis_surface as asf
-from . import Result, Row
+from . import CLAIM, LAW, Result, Row, judged
 from . import laplace
 from ._surface import bulk_state, figure, formed_drop, g, oscillate, pm
 
@@ -51,6 +51,15 @@ PERIODS = {"quick": {2: 2.0, 3: 2.0}, "full": {2: 3.0, 3: 2.0}}
 SAMPLES_PER_PERIOD = 60
 #: CASES.md's ratios omega / omega_Rayleigh (sigma = 1.96) at R = 8.2, 12.3
 REF_RATIOS_2D = ((8.2, 1.31), (12.3, 1.245))
+#: the band of each drop's omega / omega_Rayleigh around 1: the size of the
+#: finite-interface correction allowed at these R (issue 15's target for the
+#: extrapolated ratio is 3%); CASES.md's small 2D drops run 25-31% faster,
+#: which is outside it, and the rows say so
+PERIOD_TOL = 0.10
+#: the band of each drop's decay rate around the viscous rate: the spread of
+#: gamma over sub-windows of a record plus the O(gamma / omega)^2 ~ 6%
+#: corrections to Lamb's small-viscosity rate (tests/python/test_slow_surface)
+DAMPING_TOL = 0.30
 
 
 def viscous_rate(dim, nu, R):
@@ -152,23 +161,26 @@ def rows_for(dim, r):
     for d in r["drops"]:
         f = d["fit"]
         rows.append(Row(case, f"period, R = {d['R']:.1f} ({d['N']} particles)",
-                        f"Rayleigh {law}: T = {2 * math.pi / d['omega_R']:.1f}",
-                        pm(f["period"], f["period_err"]),
+                        f"Rayleigh {law}: T = {2 * math.pi / d['omega_R']:.1f}; ω/ω_R = 1 "
+                        f"within {PERIOD_TOL:.0%}", pm(f["period"], f["period_err"]),
                         f"ω/ω_R = {pm(d['ratio'], d['ratio_err'])} ({d['ratio'] - 1:+.0%})",
-                        ok=True))
+                        judged(abs(d["ratio"] - 1) <= PERIOD_TOL), LAW))
     for d in r["drops"]:
         f = d["fit"]
         rows.append(Row(case, f"damping rate, R = {d['R']:.1f}",
-                        f"{visc} = {d['gamma_visc']:.4f}", pm(f["gamma"], f["gamma_err"]),
-                        f"γ/γ_visc = {f['gamma'] / d['gamma_visc']:.2f}", ok=True))
+                        f"{visc} = {d['gamma_visc']:.4f}; within {DAMPING_TOL:.0%}",
+                        pm(f["gamma"], f["gamma_err"]),
+                        f"γ/γ_visc = {f['gamma'] / d['gamma_visc']:.2f}",
+                        judged(abs(f["gamma"] / d["gamma_visc"] - 1) <= DAMPING_TOL), LAW))
     ext = r["extrapolation"]
     if ext is not None:
         Rs = [d["R"] for d in r["drops"]]
         y, e = ext["y_inf"], ext["y_inf_err_total"]
         rows.append(Row(case, f"ω/ω_Rayleigh extrapolated to 1/R → 0 (linear in 1/R, "
-                        f"R = {min(Rs):.1f}-{max(Rs):.1f})", "1 (Rayleigh, thin interface)",
+                        f"R = {min(Rs):.1f}-{max(Rs):.1f})", "1 (Rayleigh, thin interface); "
+                        "within 2 standard errors",
                         pm(y, e), f"{y - 1:+.0%} ({(y - 1) / e:+.1f} σ)" if e > 0 else "nan",
-                        ok=abs(y - 1) <= 2 * e))
+                        judged(bool(abs(y - 1) <= 2 * e)), LAW))
     if dim == 2:
         # CASES.md's ratios against the drop nearest in radius, with its
         # sigma (1.96) in Rayleigh's law, so the two frequencies compare
@@ -177,9 +189,11 @@ def rows_for(dim, r):
             k = math.sqrt(r["sigma"] / laplace.REF_SIGMA_2D[0])
             ours, err = d["ratio"] * k, d["ratio_err_fit"] * k
             rows.append(Row(case, f"ω/ω_Rayleigh with CASES.md's σ = 1.96, R = {d['R']:.1f} "
-                            f"(nearest to its R = {R_ref})", f"CASES.md: {ref}",
-                            pm(ours, err), f"{ours - ref:+.3f} ({(ours - ref) / err:+.1f} σ)"
-                            if err > 0 else "nan", ok=abs(ours - ref) <= 2 * err))
+                            f"(nearest to its R = {R_ref})", f"CASES.md: {ref}; within 2 "
+                            "standard errors", pm(ours, err),
+                            f"{ours - ref:+.3f} ({(ours - ref) / err:+.1f} σ)"
+                            if err > 0 else "nan", judged(bool(abs(ours - ref) <= 2 * err)),
+                            CLAIM))
     return rows
 
 

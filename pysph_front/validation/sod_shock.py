@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import riemann
 from ..errors import SphError
-from . import Result, Row
+from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, order, run
 
 TITLE = "Sod shock tube (1D, 3D): L1 errors against the exact Riemann solution"
@@ -105,22 +105,23 @@ def validate(mode, out_dir):
                 tol = tolerance(q, r.h)
                 rows.append(Row(label, f"L1 error of {what}, |x| < 0.5, t = 0.2 ({dim}D, "
                                 f"h = {r.h:g}, N = {r.n})",
-                                f"exact Riemann solution; <= {tol:.4f} (1.35 x fitted "
-                                f"{LAWS[q][0]:g} h^{LAWS[q][1]:g})", g(r.errors[q]),
-                                f"{r.errors[q] / tol:.2f} x tolerance", r.errors[q] <= tol))
+                                f"exact Riemann solution; regression: <= {tol:.4f} (1.35 x "
+                                f"the fitted error law {LAWS[q][0]:g} h^{LAWS[q][1]:g})",
+                                g(r.errors[q]), f"{r.errors[q] / tol:.2f} x tolerance",
+                                judged(r.errors[q] <= tol), REGRESSION))
     hs = [runs[dx].h for dx in dxs]
     for q in ("rho", "u", "p"):
         e = [runs[dx].errors[q] for dx in dxs]
         p = order(e[-2], e[-1], hs[-2] / hs[-1])
         rows.append(Row("sod_shock", f"convergence order of L1({q}), h = {hs[-2]:g} -> "
-                        f"{hs[-1]:g}", "<= 1 for a shock (0.6 to 1.2)", g(p, 3), "n/a",
-                        0.6 <= p <= 1.2))
+                        f"{hs[-1]:g}", "<= 1 for a shock (0.6 to 1.2)", g(p, 3), f"{p - 1:+.2f}",
+                        judged(0.6 <= p <= 1.2), LAW))
     r1, r3 = runs[0.0025], runs3[0.01]
     rows.append(Row("sod_shock3d", "3D against 1D at equal h = 0.024: L1(density) 3D / 1D",
                     "1 (the periodic cross-section keeps the flow 1D): 0.8 to 1.25",
                     g(r3.errors["rho"] / r1.errors["rho"], 3),
                     f"transverse |u| max {r3.errors['transverse_u']:.1e}",
-                    0.8 <= r3.errors["rho"] / r1.errors["rho"] <= 1.25))
+                    judged(0.8 <= r3.errors["rho"] / r1.errors["rho"] <= 1.25), LAW))
     text = _text(mode, runs, runs3, alt, base)
     path = out_dir / "sod_shock.png"
     _figure(path, runs, runs3, base, alt["no artificial conductivity (ac_alpha = 0)"][0])

@@ -33,7 +33,7 @@ import math
 import numpy as np
 
 from ..case_build import load_case
-from . import Result, Row
+from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, order, pct, run
 
 TITLE = "Taylor-Green vortex: kinetic energy decay rate against exp(-16 pi^2 nu t / L^2)"
@@ -160,29 +160,31 @@ def validate(mode, out_dir):
     for N, r in re10.items():
         tol = TOL_C / N**2
         rows.append(Row(CASE, f"Re = 10: KE decay rate, t = 0..0.2 (N = {N}^2)",
-                        f"16 pi^2 nu = {r.exact:.4f}; |error| <= {100 * tol:.1f}% "
-                        "(1.35 x 60 / N^2, second order)", g(r.rate), pct(r.err),
-                        abs(r.err) <= tol))
+                        f"16 pi^2 nu = {r.exact:.4f}; regression: |error| <= {100 * tol:.1f}% "
+                        "(1.35 x the fitted error law 60 / N^2, second order)", g(r.rate),
+                        pct(r.err), judged(abs(r.err) <= tol), REGRESSION))
     p = order(abs(re10[32].err), abs(re10[64].err))
     rows.append(Row(CASE, "Re = 10: convergence order of the rate error, N = 32 -> 64",
-                    "2 (kernel smoothing of the viscous operator); 1.5 to 2.5", g(p, 3), "n/a",
-                    1.5 <= p <= 2.5))
+                    "2 (kernel smoothing of the viscous operator); 1.5 to 2.5", g(p, 3),
+                    f"{p - 2:+.2f}", judged(1.5 <= p <= 2.5), LAW))
     rows.append(Row(CASE, "Re = 10: KE decay rate starting from p = 0 (the case file's "
-                    "start; N = 32^2)", f"16 pi^2 nu; |error| <= {100 * TOL_C / 32**2:.1f}%",
-                    g(re10_p0.rate), pct(re10_p0.err), abs(re10_p0.err) <= TOL_C / 32**2))
+                    "start; N = 32^2)", f"16 pi^2 nu; regression: |error| <= "
+                    f"{100 * TOL_C / 32**2:.1f}% (1.35 x 60 / N^2)", g(re10_p0.rate),
+                    pct(re10_p0.err), judged(abs(re10_p0.err) <= TOL_C / 32**2), REGRESSION))
     for N, ratio in va.items():
         tol = TOL_C / N**2
         rows.append(Row(CASE, f"viscous acceleration at t = 0 / exact -nu |k|^2 u (N = {N}^2)",
-                        f"1; |error| <= {100 * tol:.1f}%", g(ratio, 4), pct(ratio - 1),
-                        abs(ratio - 1) <= tol))
+                        f"1; regression: |error| <= {100 * tol:.1f}% (1.35 x 60 / N^2)",
+                        g(ratio, 4), pct(ratio - 1), judged(abs(ratio - 1) <= tol), REGRESSION))
     for N, r in re100.items():
         rows.append(Row(CASE, f"Re = 100: KE decay rate, t = 0..1 (N = {N}^2)",
                         f"16 pi^2 nu = {r.exact:.4f}; a converging scheme: within "
                         f"{100 * TARGET_RE100:.0f}%", g(r.rate), pct(r.err),
-                        abs(r.err) <= TARGET_RE100))
+                        judged(abs(r.err) <= TARGET_RE100), LAW))
         rows.append(Row(CASE, f"Re = 100: kinetic energy outside the Taylor-Green mode at "
                         f"t = 1 (N = {N}^2)", "0 (the mode keeps its shape); below 10%",
-                        g(r.noise, 3), f"min pair {r.min_pair:.3f} dx", r.noise < 0.1))
+                        g(r.noise, 3), f"min pair {r.min_pair:.3f} dx", judged(r.noise < 0.1),
+                        LAW))
     path = out_dir / "taylor_green.png"
     fig = figure(11, 4.4)
     a1, a2 = fig.subplots(1, 2)

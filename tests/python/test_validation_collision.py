@@ -196,4 +196,4 @@ def test_laplace_at_the_collision_settings(tmp_path, monkeypatch):
     assert [r.case for r in rows] == [L.COLLISION_LABEL] * 2
     assert "against T = 0.2" in rows[0].error and "χ²/dof" in rows[1].ours
     assert "| 4 |" in L._collision_text("quick", c)
-    assert L.collision_rows({**c, "fit": None}, None)[0].ok is False
+    assert L.collision_rows({**c, "fit": None}, None)[0].verdict == "fail"
