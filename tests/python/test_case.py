@@ -59,7 +59,13 @@ def test_default_case_matches_cases_md():
 
 
 def test_every_case_file_loads_and_steps():
-    for name, path in casemod.list_cases().items():
+    cases = casemod.list_cases()
+    # the paper's examples and the standard cases are all found (an empty
+    # or truncated list must not pass)
+    assert {"drop2d", "drop3d", "laplace2d", "oscillation2d", "collision_headon",
+            "collision_offcenter", "elliptical_drop", "sod_shock", "taylor_green",
+            "heat_diffusion"} <= set(cases), sorted(cases)
+    for name, path in cases.items():
         with sph.load_case(path, **{"run.steps": 2}) as sim:
             sim.init()
             sim.step(2)

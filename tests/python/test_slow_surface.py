@@ -1,7 +1,8 @@
 """The laws of the surface cases, asserted on libsph runs (slow suite):
 Laplace (dp linear in 1/R, sigma against CASES.md's reference) on 2D drops
-formed as drop2d, and Rayleigh (the n = 2 period) with its expected excess
-for drops this small.
+formed as drop2d, and Rayleigh (the n = 2 period) with CASES.md's expected
+excess for drops this small; Rayleigh's law itself and the damping of the
+R = 12.6 drop are not met yet (strict expected failures naming issue 15).
 
 The drops are those of pysph_front.validation.laplace / oscillation in full
 mode (R = 8.4-21 for Laplace, CASES.md used 8-16; 8.4 and 12.6 for the
@@ -96,51 +97,61 @@ def oscillation2d(laplace2d, cache, monkeypatch_module):
     return [oscillation.measure_drop(2, n, "full", fit["sigma"], cache) for n in BLOCKS_OSC], fit
 
 
-def test_rayleigh_2d_period(oscillation2d):
-    """The n = 2 angular frequency of the drops of R = 8.4 and 12.6 against
-    Rayleigh's omega^2 = 6 sigma / (rho R^3) with our sigma and bulk density:
-    the ratio is the expected small-drop excess (expected_ratio: CASES.md's
-    ratios brought to our sigma, 1.21 +- 0.07 at R = 8.4 and 1.15 +- 0.07 at
+def _report(d, fit):
+    r_exp, e_exp = expected_ratio(d["R"], fit["sigma"], fit["sigma_err"])
+    print(f"R = {d['R']:.2f}: omega = {d['fit']['omega']:.5f} +- {d['fit']['omega_err']:.5f}, "
+          f"ratio {d['ratio']:.3f}, expected {r_exp:.3f} +- {e_exp:.3f}, gamma "
+          f"{d['fit']['gamma']:.4f} (viscous {d['gamma_visc']:.4f}), fit residual / "
+          f"amplitude {d['fit']['rms'] / d['fit']['amplitude']:.3f}")
+    return r_exp, e_exp
+
+
+@pytest.mark.parametrize("k", range(len(BLOCKS_OSC)))
+def test_rayleigh_2d_period_against_cases(oscillation2d, k):
+    """The n = 2 angular frequency of each drop (R = 8.4, 12.6) against
+    CASES.md's small-drop excess over Rayleigh (expected_ratio: its ratios
+    brought to our sigma, 1.21 +- 0.07 at R = 8.4 and 1.15 +- 0.07 at
     R = 12.6 for sigma = 2.28 +- 0.13) within two standard errors (its and
-    the frequency fit's, sub-window spread included), and the drop is faster
-    than Rayleigh.  (Only these radii: CASES.md has no reference beyond, and
-    our larger drops run faster again - an elastic response of the frozen
-    packing, reported by the oscillation validation, not a law to assert.)
-    The comparison holds for a clean record only (a damped cosine: fit
-    residual below 3% of the amplitude, as for the damping below): the
-    R = 12.6 drop yields and sets, its frequency moved by 18% between two
-    builds that differ in round-off (omega 0.075 with residual 3.1%, 0.088),
-    so there it is only required to be faster than Rayleigh."""
+    the frequency fit's, sub-window spread included), as the report's
+    CASES.md rows; and the drop is faster than Rayleigh."""
     drops, fit = oscillation2d
-    clean = [d for d in drops if d["fit"]["rms"] < 0.03 * d["fit"]["amplitude"]]
-    assert clean, "no clean record"
-    for d in drops:
-        r_exp, e_exp = expected_ratio(d["R"], fit["sigma"], fit["sigma_err"])
-        e = math.hypot(e_exp, d["ratio_err_fit"])
-        print(f"R = {d['R']:.2f}: omega = {d['fit']['omega']:.5f} +- {d['fit']['omega_err']:.5f}"
-              f", ratio {d['ratio']:.3f}, expected {r_exp:.3f} +- {e_exp:.3f}, "
-              f"gamma {d['fit']['gamma']:.4f} (viscous {d['gamma_visc']:.4f})")
-        print(f"  fit residual / amplitude {d['fit']['rms'] / d['fit']['amplitude']:.3f}")
-        assert d["fit"]["converged"]
-        assert d["ratio"] > 1.0
-        if d in clean:
-            assert abs(d["ratio"] - r_exp) <= 2 * e, (d["R"], d["ratio"], r_exp, e)
+    d = drops[k]
+    r_exp, e_exp = _report(d, fit)
+    assert d["fit"]["converged"]
+    assert d["ratio"] > 1.0
+    e = math.hypot(e_exp, d["ratio_err_fit"])
+    assert abs(d["ratio"] - r_exp) <= 2 * e, (d["R"], d["ratio"], r_exp, e)
 
 
-def test_rayleigh_2d_damping(oscillation2d):
+@pytest.mark.xfail(strict=True, reason="2D Rayleigh not met: the formed 2D drops oscillate "
+                   "20-60% faster than omega_Rayleigh (an elastic response of the particle "
+                   "packing, see the report's oscillation section); issue 15 is to remove the "
+                   "cause")
+@pytest.mark.parametrize("k", range(len(BLOCKS_OSC)))
+def test_rayleigh_2d_law(oscillation2d, k):
+    """Rayleigh's law itself, omega^2 = 6 sigma / (rho R^3), for each drop at
+    the report's tolerance (oscillation.PERIOD_TOL)."""
+    drops, fit = oscillation2d
+    d = drops[k]
+    _report(d, fit)
+    assert abs(d["ratio"] - 1) <= oscillation.PERIOD_TOL, (d["R"], d["ratio"])
+
+
+@pytest.mark.parametrize("k", [0, pytest.param(1, marks=pytest.mark.xfail(
+    strict=True, reason="the R = 12.6 drop decays at 2.7 x 4 nu / R^2 (its record is not "
+    "one damped cosine: the drop yields and sets); issue 15 is to bring the damping within "
+    "10% of the viscous rate"))])
+def test_rayleigh_2d_damping(oscillation2d, k):
     """The decay rate of the n = 2 mode against the viscous 4 nu / R^2
-    (CASES.md: 'close to'), where the record is a clean damped cosine (fit
-    residual below 3% of the amplitude: the R = 8.4 drop; the larger drops
-    yield and set, see the oscillation validation): within 30%, the size of
-    the sub-window spread of gamma plus the O(gamma/omega)^2 ~ 6% corrections
-    to Lamb's small-viscosity rate at this R.  Every drop decays (gamma > 0)."""
-    drops, _ = oscillation2d
-    clean = [d for d in drops if d["fit"]["rms"] < 0.03 * d["fit"]["amplitude"]]
-    assert clean, "no clean record"
-    for d in drops:
-        assert d["fit"]["gamma"] > 0
-    for d in clean:
-        assert d["fit"]["gamma"] / d["gamma_visc"] == pytest.approx(1.0, abs=0.3), d["R"]
+    (CASES.md: 'close to') at the report's tolerance, oscillation.DAMPING_TOL
+    = 30%: the size of the sub-window spread of gamma plus the
+    O(gamma/omega)^2 ~ 6% corrections to Lamb's small-viscosity rate at
+    this R.  Every drop decays (gamma > 0)."""
+    drops, fit = oscillation2d
+    d = drops[k]
+    _report(d, fit)
+    assert d["fit"]["gamma"] > 0
+    assert abs(d["fit"]["gamma"] / d["gamma_visc"] - 1) <= oscillation.DAMPING_TOL, d["R"]
 
 
 def test_expected_ratio_reproduces_cases():

@@ -1,6 +1,11 @@
-"""taylor_green at Re = 10, N = 64 (slow suite): the decay rate within
-1.35 x 60 / N^2 and second-order convergence from N = 32
-(pysph_front.validation.taylor_green)."""
+"""taylor_green (slow suite; pysph_front.validation.taylor_green): at Re = 10,
+N = 64, the decay rate within the regression bound 1.35 x 60 / N^2 and
+second-order convergence from N = 32; at Re = 100 the law itself (the decay
+rate within 10% of 16 pi^2 nu, the mode keeping its shape), which libsph
+does not meet yet: a strict expected failure naming the issue that is to
+fix it."""
+import pytest
+
 from pysph_front.validation import taylor_green as V
 
 
@@ -9,3 +14,13 @@ def test_decay_rate_re10_fine_and_order():
     assert abs(fine.err) <= V.TOL_C / 64**2, fine.err
     p = V.order(abs(coarse.err), abs(fine.err))
     assert 1.5 <= p <= 2.5, p
+
+
+@pytest.mark.xfail(strict=True, reason="Taylor-Green at Re = 100 does not converge yet (rate "
+                   "-11% to +22% off 16 pi^2 nu, rising with N; particles pair at the "
+                   "stagnation points): issue 16 (particle shifting / transport velocity)")
+def test_decay_rate_re100_law():
+    r = V.decay(32, 0.01, 1.0)
+    print(f"Re = 100, N = 32: rate {r.rate:.4f} (exact {r.exact:.4f}, error {r.err:+.1%}), "
+          f"energy outside the mode {r.noise:.3f}")
+    assert abs(r.err) <= V.TARGET_RE100 and r.noise < 0.1
