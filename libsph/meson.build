@@ -22,6 +22,7 @@ eos_table_sources = run_command(python, gen_registry, 'eos-files',
 
 sph_sources = files(
   'src/errors.c',
+  'src/versions.c',
   'src/params.c',
   'src/sim.c',
   'src/parallel.c',

@@ -18,9 +18,11 @@ from ._native import ffi as _ffi, lib as _lib, text as _text
 from . import analysis, lattice, shapes, velocity
 from .case import DEFAULT_CASE, find_case, list_cases, read_case
 from .case_build import load_case
-from .errors import (CaseError, CaseKeyError, CaseNotFoundError, CaseSyntaxError,
-                     CaseTypeError, NumericError, ParameterError, ParticleError,
-                     SnapshotIOError, SphError, StateError, TableError, UnstableError)
+from .errors import (BadValueError, CaseError, CaseKeyError, CaseNotFoundError,
+                     CaseSyntaxError, CaseTypeError, CaseValueError, NumericError,
+                     ParameterError, ParticleError, SnapshotIOError, SphError, StateError,
+                     TableError, UnstableError)
+from .errors import CaseMismatchError, RunExistsError
 from .simulation import Simulation
 from .tables import (binodal, eos_info, eos_names, field_info, field_names, kernel_d2w,
                      kernel_dw, kernel_info, kernel_support, kernel_w, kernels, option_keys)
@@ -37,6 +39,7 @@ __all__ = [
     "register_eos", "register_kernel",
     "SphError", "ParameterError", "StateError", "ParticleError", "UnstableError",
     "NumericError", "SnapshotIOError", "TableError", "CaseError", "CaseKeyError",
-    "CaseNotFoundError", "CaseSyntaxError", "CaseTypeError",
+    "CaseNotFoundError", "CaseSyntaxError", "CaseTypeError", "BadValueError",
+    "CaseValueError", "RunExistsError", "CaseMismatchError",
     "analysis", "lattice", "shapes", "velocity",
 ]

@@ -195,6 +195,10 @@ def read_case(name_or_path=None):
         text = path.read_text()
     except OSError as exc:
         raise CaseNotFoundError(STATUS["SPH_ERR_IO"], f"{path}: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:   # a binary file (a snapshot, an image, ...)
+        raise CaseSyntaxError(STATUS["SPH_ERR_FORMAT"],
+                              f"{path}: not a case file (TOML text): byte {exc.start} is not "
+                              "UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -6,12 +6,14 @@
 Every libsph error while applying the case (a value out of range, an
 unknown kernel) is re-raised with the file and line of the key prepended.
 """
+import pathlib
+
 import numpy as np
 
 from . import lattice as _lattice
-from . import profiles, shapes, velocity
+from . import particle_files, profiles, run_checks, shapes, velocity
 from .case import Case, read_case
-from .errors import STATUS, CaseError, CaseKeyError, SphError
+from .errors import STATUS, CaseError, CaseKeyError, CaseValueError, ParameterError, SphError
 from .simulation import Simulation
 from .tables import eos_info
 
@@ -19,7 +21,8 @@ from .tables import eos_info
 COMMON = {"lattice", "shape", "dx", "centre", "mass", "temperature", "velocity",
           "temperature_profile", "initial_density"}
 SHAPE_KEYS = {"block": {"n"}, "ball": {"radius"}, "two_drops": {"radius", "gap", "offset"},
-              "shock_tube": {"extent", "dx_right", "interface", "width"}}
+              "shock_tube": {"extent", "dx_right", "interface", "width"},
+              "file": {"file", "dataset"}}
 SHAPE_ALIASES = {"disc": "ball", "sphere": "ball", "segment": "ball"}
 VELOCITY_KEYS = {"rest": set(), "uniform": {"u"}, "oscillation": {"mode", "amplitude"},
                  "approaching": {"speed"}, "linear": {"gradient"},
@@ -39,8 +42,11 @@ def _peek(case, overrides, table, key, aliases, default):
 
 
 def _located(where, exc):
-    """The same exception class with the location prepended."""
-    return type(exc)(exc.code, f"{where}: {exc.message}")
+    """The same exception class with the location prepended (a value out of
+    range: a CaseValueError, still a ParameterError)."""
+    cls = CaseValueError if exc.status == "SPH_ERR_RANGE" and isinstance(exc, ParameterError) \
+        else type(exc)
+    return cls(exc.code, f"{where}: {exc.message}")
 
 
 def lib_keys(dim, kernel, eos):
@@ -73,6 +79,7 @@ def load_case(name_or_path=None, **overrides):
     case.validate(keys)
     for key, value in overrides.items():
         case.override(key, value, keys)
+    run_checks.run_table(case)
     return build(case, keys)
 
 
@@ -90,7 +97,9 @@ def build(case: Case, keys):
                         sim.set(**{key: value})
                     except SphError as exc:
                         raise _located(case.where(table, key), exc) from None
+        run_checks.smoothing_lengths(case, sim, eos_info(sim.eos)["cohesive"])
         pos, vel, mass, temperature = particles(case, dim)
+        run_checks.particles_exist(case, pos)
         try:
             sim.add_particles(pos, vel, mass=mass, temperature=temperature)
         except SphError as exc:
@@ -132,6 +141,10 @@ def particles(case, dim):
     vel_kind = _choice(case, "velocity", "rest", list(VELOCITY_KEYS))
     t_kind = _choice(case, "temperature_profile", "uniform", list(TEMPERATURE_KEYS))
     used = COMMON | SHAPE_KEYS[shape] | VELOCITY_KEYS[vel_kind] | TEMPERATURE_KEYS[t_kind]
+    if shape == "file":    # no lattice; centre only for the fields that take one
+        used -= {"lattice", "dx"}
+        if vel_kind != "linear" and t_kind != "gaussian":
+            used.discard("centre")
     for key in case.tables["particles"]:
         if key not in used:
             raise CaseKeyError(
@@ -142,6 +155,10 @@ def particles(case, dim):
     kind = case.get("particles", "lattice", _lattice.DEFAULT.get(dim))
     dx = case.get("particles", "dx", 1.0)
     centre = case.get("particles", "centre")
+    # read first: its errors are CaseErrors already (a ValueError below is not)
+    from_file = _file_particles(case, dim) if shape == "file" else {}
+    if shape == "block" and case.has("particles", "n"):
+        run_checks.block_counts(case, case.get("particles", "n"), dim)
     try:
         labels = None
         if shape == "block":
@@ -151,6 +168,8 @@ def particles(case, dim):
             pos = shapes.block(n, dx, kind, centre)
         elif shape == "ball":
             pos = shapes.ball(dim, _need(case, "radius", "shape 'ball'"), dx, kind, centre)
+        elif shape == "file":
+            pos = from_file["position"]
         elif shape == "shock_tube":
             if centre is not None:
                 raise ValueError("shape 'shock_tube' is placed by extent and interface, "
@@ -168,8 +187,8 @@ def particles(case, dim):
                                            case.get("particles", "offset", 0.0), kind)
             if centre is not None:
                 pos = pos + np.asarray(centre, dtype=np.float64)
-        if vel_kind == "rest":
-            vel = None
+        if vel_kind == "rest":   # a file's velocities unless the case says rest
+            vel = None if case.has("particles", "velocity") else from_file.get("velocity")
         elif vel_kind == "uniform":
             vel = velocity.uniform(pos, _need(case, "u", "velocity 'uniform'"))
         elif vel_kind == "linear":
@@ -187,7 +206,11 @@ def particles(case, dim):
     except ValueError as exc:
         raise CaseError(STATUS["SPH_ERR_OPTION"],
                         f"{case.where('particles')}: [particles]: {exc}") from None
-    temperature = _need(case, "temperature", "the initial temperature")
+    if "temperature" in from_file and t_kind == "uniform" \
+            and not case.has("particles", "temperature"):
+        temperature = from_file["temperature"]
+    else:
+        temperature = _need(case, "temperature", "the initial temperature")
     if t_kind == "step":
         temperature = profiles.step(
             pos, temperature, _need(case, "temperature_right", "temperature_profile 'step'"),
@@ -200,7 +223,23 @@ def particles(case, dim):
                             f"{case.where('particles', 'temperature_width')}: [particles] "
                             f"temperature_width must be > 0, got {width}")
         temperature = profiles.gaussian(pos, temperature, amplitude, width, centre)
-    return pos, vel, case.get("particles", "mass", 1.0), temperature
+    return pos, vel, case.get("particles", "mass", from_file.get("mass", 1.0)), temperature
+
+
+def _file_particles(case, dim):
+    """{field: array} of [particles] file (particle_files.read_particles).
+    A relative path is taken from the case file's folder, or from the
+    working folder when it came from an override (--set particles.file=)."""
+    name = _need(case, "file", "the particle file of shape 'file'")
+    where = case.where("particles", "file")
+    path = pathlib.Path(name).expanduser()
+    if not path.is_absolute() and case.path is not None and not where.startswith("override "):
+        path = pathlib.Path(case.path).parent / path
+    try:
+        return particle_files.read_particles(path, dim, case.get("particles", "dataset"))
+    except SphError as exc:
+        key = "" if where.startswith("override ") else f" [particles] file = {name!r}:"
+        raise CaseError(exc.code, f"{where}:{key} {exc.message}") from None
 
 
 def run_settings(case):

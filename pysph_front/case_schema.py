@@ -11,7 +11,7 @@ TOML keys as they are; each lives in one table:
     [physics]    every other libsph key (eta, zeta, kappa, thermostat, ...)
     [run]        t_end, steps; dt, cfl, c_visc, c_cond, c_force, dt_min,
                  resort_every, integrator
-    [output]     dir, snapshot_every, plots
+    [output]     dir, snapshot_every, plots (true, false or a plot set)
 
 New libsph keys need no change here: they are valid in [physics] unless
 PARAM_TABLE moves them.
@@ -40,13 +40,20 @@ FRONT_KEYS = {
         "temperature_profile": "str", "temperature_right": "number",
         "temperature_amplitude": "number", "temperature_width": "number",
         "initial_density": "number",
+        # shape = "file": particles read from a file (particle_files), the
+        # path relative to the case file; dataset names the positions in it
+        "file": "str", "dataset": "str",
     },
     "kernel": {"name": "str"},
     "eos": {"name": "str"},
     "physics": {},
     "run": {"t_end": "number", "steps": "int"},
-    "output": {"dir": "str", "snapshot_every": "number", "plots": "bool"},
+    "output": {"dir": "str", "snapshot_every": "number", "plots": "plots"},
 }
+
+#: the plot sets of [output] plots (modules of pysph_front.plots; true
+#: means "drop", false none)
+PLOT_SETS = ("drop", "sod_shock", "elliptical_drop", "taylor_green", "heat_diffusion")
 
 #: libsph keys that do not live in [physics] (EOS parameters go to [eos])
 PARAM_TABLE = {
@@ -62,7 +69,8 @@ ALIASES = {"kernel": ("kernel", "name"), "eos": ("eos", "name")}
 
 TYPE_WORDS = {"number": "a number", "int": "an integer", "str": "a string",
               "bool": "true or false", "numbers": "an array of numbers",
-              "ints": "an array of integers"}
+              "ints": "an array of integers",
+              "plots": "true, false or a plot set (" + ", ".join(PLOT_SETS) + ")"}
 
 
 def lib_table(key, eos_params):
@@ -100,4 +108,5 @@ def type_ok(kind, value):
         "bool": lambda v: isinstance(v, bool),
         "numbers": lambda v: isinstance(v, list) and all(num(x) for x in v),
         "ints": lambda v: isinstance(v, list) and all(integer(x) for x in v),
+        "plots": lambda v: isinstance(v, bool) or v in PLOT_SETS,
     }[kind](value)

@@ -15,6 +15,7 @@ ValueError`` sees the user's own error.
 import threading
 
 from ._native import ffi, lib, text
+from .c_words import python_words
 
 #: status name -> code, e.g. STATUS["SPH_ERR_RANGE"] == 4
 STATUS = dict(ffi.typeof("enum sph_status").relements)
@@ -63,6 +64,18 @@ class SnapshotIOError(SphError, OSError):
     libsph snapshot."""
 
 
+class RunExistsError(SnapshotIOError, FileExistsError):
+    """The output folder already holds a run (snapshots, an XDMF index,
+    summary.json, history.csv or its plots) and nothing was written.
+    ``folder`` is the folder, ``files`` the run's file names there.
+    ``run(..., overwrite=True)`` (sph run --force) replaces that run."""
+
+    def __init__(self, code, message="", folder=None, files=()):
+        super().__init__(code, message)
+        self.folder = folder
+        self.files = list(files)
+
+
 class TableError(SphError):
     """An invalid user kernel/EOS table, or one of its functions failed."""
 
@@ -87,6 +100,26 @@ class CaseKeyError(CaseError, KeyError):
 
 class CaseTypeError(CaseError, TypeError):
     """A value of the wrong type (e.g. a string where a number belongs)."""
+
+
+class BadValueError(ParameterError):
+    """A value outside its valid range (an end time of NaN, a negative step
+    count, H < h, a block of no particles, ...), found before anything ran
+    or was written.  The message names the value as the user gave it - the
+    command-line option (``--t-end``), the TOML key (``run.t_end``, with its
+    file and line) or the keyword (``t_end=``) - and the valid range; the
+    ``sph`` command exits 2 on it."""
+
+
+class CaseValueError(CaseError, BadValueError):
+    """A case-file or override value outside its valid range (a
+    BadValueError located in the case file)."""
+
+
+class CaseMismatchError(CaseError):
+    """The case given with a restart does not describe the snapshot: its
+    dimension, kernel, EOS or particle count differ (the message names
+    which)."""
 
 
 _CLASS_OF = {
@@ -146,8 +179,9 @@ def take_callback_error():
 
 def raise_error(code, message=""):
     """Raise the SphError for code, or the waiting callback exception
-    chained from it (``__cause__`` is the SphError)."""
-    error = make_error(code, message)
+    chained from it (``__cause__`` is the SphError).  libsph's C function
+    names in the message become the Python calls (c_words)."""
+    error = make_error(code, python_words(message))
     pending = take_callback_error()
     if pending is None:
         raise error

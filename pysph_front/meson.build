@@ -42,3 +42,4 @@ endforeach
 
 subdir('cases')
 subdir('validation')
+subdir('plots')

@@ -6,54 +6,109 @@ about a fifth of a second, so the progress bar moves, the history has a few
 hundred rows and Ctrl-C is answered quickly: the first Ctrl-C stops after
 the current chunk, writes a final snapshot and the summary, and returns
 with status "interrupted"; SIGTERM does the same.
+
+Results are never lost or mixed: a folder that already holds a run is
+refused unless the caller asks to replace it (overwrite=True), and a restart
+in place moves the files that describe the run beyond its snapshot into a
+subfolder (run_folder.supersede) instead of deleting them.
 """
 import math
 import pathlib
 import time as _time
 
-from .errors import STATUS, SphError, UnstableError, make_error
+from .errors import STATUS, RunExistsError, SphError, UnstableError, make_error
 from .history import History
-from .progress import Progress, StopOnInterrupt
+from .progress import Progress, ProgressSettings, StopOnInterrupt
+from .run_folder import remove_run, run_files, supersede
 from .snapshots import SnapshotSeries, snapshot_name
-from . import summary as _summary
+from . import run_checks, summary as _summary
 
 CHUNK_SECONDS = 0.2
 HISTORY_ROWS = 300
 
 
 def _targets(sim, t_end, steps):
+    """(t_end, steps) checked (run_checks), named as given: the keywords,
+    or the case's run.t_end / run.steps with their file and line."""
     case = getattr(sim, "case", None)
+    names, where = ("t_end", "steps"), (None, None)
     if t_end is None and steps is None and case is not None:
         from .case_build import run_settings
         rs = run_settings(case)
         t_end, steps = rs["t_end"], rs["steps"]
+        names = ("run.t_end", "run.steps")
+        where = (case.where("run", "t_end"), case.where("run", "steps"))
     if (t_end is None) == (steps is None):
         raise make_error(STATUS["SPH_ERR_RANGE"],
                          "run() needs exactly one of t_end= and steps=")
-    if steps is not None and (int(steps) != steps or steps < 0):
-        raise make_error(STATUS["SPH_ERR_RANGE"], f"steps must be an integer >= 0, got {steps}")
-    return t_end, (None if steps is None else int(steps))
+    if steps is not None:
+        return None, run_checks.step_count(steps, names[1], where=where[1])
+    return run_checks.end_time(t_end, names[0], sim.time, "the simulation's time",
+                               where=where[0]), None
+
+
+def _snapshot_every(case, value):
+    """snapshot_every checked: the keyword, else the case's [output] value
+    (None: neither gives one)."""
+    if value is not None:
+        return run_checks.snapshot_interval(value, "snapshot_every")
+    if case is not None and case.has("output", "snapshot_every"):
+        return run_checks.snapshot_interval(case.get("output", "snapshot_every"),
+                                            "output.snapshot_every",
+                                            where=case.where("output", "snapshot_every"))
+    return None
 
 
 def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=True,
-        plots=True, report=True, name=None, restart=False):
+        plots=True, report=True, name=None, overwrite=False, restart_from=None):
     """Advance ``sim`` to time ``t_end`` or by ``steps`` steps (exactly one;
     neither: the case's [run] settings when the sim came from load_case).
 
     snapshot_every: simulation time between snapshots (default: the case's
     [output] value, else a tenth of the run; 0: first and last only).
     out: output folder for snapshots, NAME.xdmf, history.csv, summary.json
-    and PNGs (None: write nothing).  A fresh run clears earlier outputs of
-    the folder; ``restart=True`` keeps the snapshots up to the current step.
-    progress: a progress bar when stderr is a terminal.  plots: write PNGs.
+    and PNGs (None: write nothing).  A folder that already holds a run
+    (run_folder.run_files) is refused with RunExistsError before anything
+    is written, unless ``overwrite=True``: then that run's files (only
+    those) are deleted first.
+    restart_from: the snapshot ``sim`` was read from (Simulation.read).  The
+    history of its folder up to the snapshot's step starts the new one, and
+    the summary records it.  With out= that same folder the run continues
+    in place: the files describing the run beyond the snapshot (later
+    snapshots, XDMF, summary, history, plots) are moved into a subfolder
+    superseded_<step>/ first, never deleted (overwrite must be False).
+    progress: True (a bar in a terminal, else a log line every 10 s),
+    False, "bar", "log", "none" or progress.ProgressSettings.  plots: write PNGs.
     report: print the summary.  Returns the summary dict.  If the run blows
     up (UnstableError) or an EOS function fails, the outputs of the state
     libsph kept are written first, then the error is raised."""
     t_end, steps = _targets(sim, t_end, steps)
+    progress = ProgressSettings.of(progress)       # checked before anything is written
+    out = None if out is None else pathlib.Path(out)
+    earlier, in_place = History(), False
+    if restart_from is not None:
+        restart_from = pathlib.Path(restart_from)
+        in_place = out is not None and out.resolve() == restart_from.parent.resolve()
+        if in_place and overwrite:
+            raise ValueError(f"overwrite=True with out={str(out)!r}, the folder of restart_from: "
+                             "that would delete the run being continued (a restart in place "
+                             "moves the later files aside instead)")
+        try:
+            earlier = History.read(restart_from.parent / "history.csv").until_step(
+                sim.step_count)
+        except (OSError, ValueError, KeyError):   # none (a killed run), or unreadable:
+            earlier = History()                   # the history starts at the restart
+    if out is not None and not in_place:
+        existing = [p.name for p in run_files(out)]
+        if existing and not overwrite:
+            shown = ", ".join(existing[:4]) + (", ..." if len(existing) > 4 else "")
+            raise RunExistsError(STATUS["SPH_ERR_IO"],
+                                 f"{out} already holds a run ({shown}); nothing was written: "
+                                 "pass overwrite=True to replace it, or choose another folder",
+                                 folder=out, files=existing)
     case = getattr(sim, "case", None)
     name = name or (case.name if case is not None else "run")
-    if snapshot_every is None and case is not None:
-        snapshot_every = case.get("output", "snapshot_every")
+    snapshot_every = _snapshot_every(case, snapshot_every)
     if not sim.initialised:
         sim.init()
     t0, s0 = sim.time, sim.step_count
@@ -64,13 +119,17 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
     if snapshot_every is None:
         snapshot_every = duration / 10
     series = None
-    history = History()
+    superseded = None
+    history = earlier
     if out is not None:
-        out = pathlib.Path(out)
-        series = SnapshotSeries(out, name, continue_from_step=s0 if restart else None)
-        if restart and (out / "history.csv").exists():
-            history = History.read(out / "history.csv").until_step(s0)
-        if not (restart and series.paths and series.paths[-1].name == snapshot_name(s0)):
+        if in_place:
+            superseded = supersede(out, s0)
+            series = SnapshotSeries(out, name, keep_until_step=s0)
+        else:
+            if overwrite:
+                remove_run(out)
+            series = SnapshotSeries(out, name)
+        if not (in_place and series.paths and series.paths[-1].name == snapshot_name(s0)):
             series.write(sim)         # (a restart in place already has it)
     diag = sim.diagnostics()
     history.record(diag)
@@ -81,7 +140,8 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
     chunk = max(1, min(10, est_steps))
     max_chunk = max(1, est_steps // HISTORY_ROWS)
     wall0 = _time.perf_counter()
-    bar = Progress(est_steps if by_steps else duration, by_steps, enabled=progress)
+    bar = Progress(est_steps if by_steps else duration, by_steps, enabled=progress, n=sim.n,
+                   first=dict(diag, drift=(diag["total"] - e0) / abs(e0) if e0 else math.nan))
     try:
         with StopOnInterrupt() as stop:
             while True:
@@ -99,7 +159,7 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
                 # run_until stops at the first step with time >= target
                 target = min(next_snap - 1e-9 * snapshot_every,
                              math.inf if by_steps else t_end - 1e-12 * max(1.0, abs(t_end)))
-                n_max = min(chunk, left) if by_steps else chunk
+                n_max = bar.limit(sim.step_count, min(chunk, left) if by_steps else chunk)
                 before, w = sim.step_count, _time.perf_counter()
                 try:
                     if math.isinf(target):
@@ -125,7 +185,7 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
                         k_snap += 1
                 drift = (diag["total"] - e0) / abs(e0) if e0 else math.nan
                 bar.update(sim.step_count - s0 if by_steps else min(sim.time - t0, duration),
-                           sim.time, sim.step_count, sim.dt, drift)
+                           sim.time, sim.step_count, sim.dt, drift, diag["mean_temperature"])
     finally:
         bar.close()
     wall = _time.perf_counter() - wall0
@@ -135,7 +195,11 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
             series.write(sim)
         outputs = {"dir": str(out), "xdmf": series.xdmf.name,
                    "snapshots": [p.name for p in series.paths]}
+        if superseded is not None:
+            outputs["superseded"] = superseded.name
     s = _summary.summarise(sim, history, wall, sim.step_count - s0, status, name, outputs)
+    if restart_from is not None:
+        s["restart"] = {"from": str(restart_from), "step": s0, "time": t0}
     if out is not None:
         history.write(out / "history.csv")
         files = [series.xdmf.name, "summary.json", "history.csv"]

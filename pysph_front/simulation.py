@@ -268,7 +268,10 @@ class Simulation:
 
     def run_until(self, t_end, max_steps=0):
         """Advance until time >= t_end (at most max_steps steps, 0 = no limit)."""
-        self._check(lib.sph_run_until(self._sim, float(t_end), int(max_steps)))
+        from .run_checks import finite_time, step_count
+        t_end = finite_time(t_end, "t_end")
+        max_steps = step_count(max_steps, "max_steps")
+        self._check(lib.sph_run_until(self._sim, t_end, max_steps))
         return self
 
     def run(self, t_end=None, steps=None, snapshot_every=None, out=None,

@@ -6,11 +6,9 @@ import pathlib
 import re
 
 from ._native import ffi, lib, text
-from .errors import STATUS, SnapshotIOError, make_error
+from .errors import STATUS, RunExistsError, SnapshotIOError, make_error
 
 PATTERN = re.compile(r"snapshot_(\d+)\.h5$")
-#: files a run writes into its folder (a fresh run removes old ones)
-RUN_FILES = ("summary.json", "history.csv", "particles.png", "history.png", "profile.png")
 
 
 def snapshot_name(step):
@@ -41,11 +39,12 @@ def write_xdmf(xdmf_path, snapshot_paths):
 class SnapshotSeries:
     """Snapshots of one run in ``folder``, indexed by ``folder/NAME.xdmf``.
 
-    A fresh run (continue_from_step None) removes earlier snapshots, XDMF
-    files and run outputs in the folder; a restart keeps the snapshots up to
-    its step (so the XDMF spans the whole run) and removes later ones."""
+    It never deletes: a fresh series (keep_until_step None) needs a folder
+    without snapshots, a continued one (a restart in place) adopts the
+    snapshots up to keep_until_step and needs none after it.  Making room
+    is run_folder's job (remove_run, supersede)."""
 
-    def __init__(self, folder, name, continue_from_step=None):
+    def __init__(self, folder, name, keep_until_step=None):
         self.folder = pathlib.Path(folder)
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
@@ -55,16 +54,18 @@ class SnapshotSeries:
                                   f"{exc.strerror or exc}") from None
         self.xdmf = self.folder / f"{name}.xdmf"
         self.paths = []
+        others = []
         for step, p in list_snapshots(self.folder):
-            if continue_from_step is not None and step <= continue_from_step:
+            if keep_until_step is not None and step <= keep_until_step:
                 self.paths.append(p)
             else:
-                p.unlink()
-        if continue_from_step is None:
-            for p in self.folder.glob("*.xdmf"):
-                p.unlink()
-            for f in RUN_FILES:
-                (self.folder / f).unlink(missing_ok=True)
+                others.append(p.name)
+        if others:
+            after = "" if keep_until_step is None else f" after step {keep_until_step}"
+            raise RunExistsError(STATUS["SPH_ERR_IO"],
+                                 f"{self.folder} holds snapshots{after} of another run "
+                                 f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''})",
+                                 folder=self.folder, files=others)
         self.last_step = None
 
     def write(self, sim):

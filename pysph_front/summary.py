@@ -71,6 +71,11 @@ def summarise(sim, history, wall_s, steps_run, status, name, outputs=None):
             s["analytic"] = analytic
     s["outputs"] = outputs or {}
     s["params"] = sim.params()
+    case = getattr(sim, "case", None)
+    if case is not None:
+        # the resolved case (overrides included): `sph plot DIR` draws the
+        # analytic answers from it after the run (pysph_front.plots._setup)
+        s["setup"] = {t: dict(v) for t, v in case.tables.items() if v}
     return _jsonable(s)
 
 

@@ -58,9 +58,11 @@ endif
 # Fuzz corpus and crash replays (issue 7; tools/fuzz.sh fuzzes)
 subdir('fuzz')
 
+# README's "Using libsph from C" as written: its own build of libsph in a
+# scratch copy, installed into a temporary prefix, drop2d.c linked with an
+# rpath and with LD_LIBRARY_PATH (needs nothing built here).
 test('c_example_installed', find_program('c/test_c_example.sh'),
-     args: [meson.project_build_root(), meson.project_source_root()],
-     depends: [libsph, drop2d_c],   # meson test builds only what tests depend on
+     args: [meson.project_source_root()],
      suite: 'c', timeout: 300, is_parallel: false)
 
 # The user-table example (cases/c/user_tables.c), in-tree: it checks itself

@@ -4,11 +4,17 @@
 # case loader):
 #
 #     bash tools/fuzz.sh [--seeds] [--time SECONDS] [TARGET...]
+#     bash tools/fuzz.sh --random N [--build DIR]
 #
-# TARGET is snapshot, params, particles (C, libFuzzer) or case (Python,
-# atheris); default: all four, SECONDS each (default 300), run under
-# `nice -n 19`.  New inputs that add coverage go to build-fuzz/corpus/TARGET
-# (the committed seeds tests/fuzz/corpus/TARGET are read, never written);
+# TARGET is snapshot, params, particles (C, libFuzzer), case (the TOML
+# case loader) or cli (the sph command line: tests/fuzz/fuzz_cli.py), both
+# Python, atheris; default: all five, SECONDS each (default 300), run under
+# `nice -n 19`.  --random N needs neither clang nor atheris: N random sph
+# argument lists (fuzz_cli.py --random) against the pysph_front of DIR
+# (default build), new outcomes to build-fuzz/corpus/cli, findings to
+# build-fuzz/crashes/cli.  New inputs that add coverage go to
+# build-fuzz/corpus/TARGET (the committed seeds tests/fuzz/corpus/TARGET are
+# read, never written);
 # crashes, leaks and timeouts to build-fuzz/crashes/TARGET.  To keep a crash
 # as a regression test, minimise it (build-fuzz/fuzz_TARGET -minimize_crash=1
 # -runs=10000 FILE) and copy it to tests/fuzz/crashes/TARGET/: the meson
@@ -24,24 +30,36 @@
 # abort) and LSAN_OPTIONS the suppressions of tests/fuzz/lsan.supp (HDF5
 # 1.10 leaks inside libhdf5 when it gives up on a damaged header).  Needs
 # clang (Debian: clang, libclang-rt-dev), libgsl-dev, libhdf5-dev; the case
-# target makes .venv-fuzz with atheris and builds pysph_front in build-rel.
+# and cli targets make .venv-fuzz with atheris and build pysph_front in
+# build-rel.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 seconds=300
 seeds=0
+random=0
+build=build
 targets=()
 while [ $# -gt 0 ]; do
     case $1 in
         --time) seconds=$2; shift ;;
         --seeds) seeds=1 ;;
-        snapshot|params|particles|case) targets+=("$1") ;;
-        -h|--help) sed -n '2,29p' "$0"; exit 0 ;;
+        --random) random=$2; shift ;;
+        --build) build=$2; shift ;;
+        snapshot|params|particles|case|cli) targets+=("$1") ;;
+        -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
         *) echo "usage: bash tools/fuzz.sh [--seeds] [--time SECONDS] [TARGET...]" >&2; exit 2 ;;
     esac
     shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(snapshot params particles case)
+[ ${#targets[@]} -gt 0 ] || targets=(snapshot params particles case cli)
+
+if [ "$random" != 0 ]; then
+    PYTHONPATH="$root/$build" nice -n 19 "${PYTHON:-python3}" -P tests/fuzz/fuzz_cli.py \
+        --random "$random" --seed "${SEED:-$RANDOM}" --out build-fuzz/corpus/cli \
+        --crashes build-fuzz/crashes/cli
+    exit $?
+fi
 
 export ASAN_OPTIONS="allocator_may_return_null=1:detect_leaks=1:${ASAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
@@ -71,12 +89,16 @@ status=0
 for t in "${targets[@]}"; do
     mkdir -p "build-fuzz/corpus/$t" "build-fuzz/crashes/$t"
     echo "== fuzzing $t for ${seconds}s"
-    if [ "$t" = case ]; then
+    if [ "$t" = case ] || [ "$t" = cli ]; then
         if [ ! -x .venv-fuzz/bin/python ]; then
             "${PYTHON:-python3}" -m venv .venv-fuzz
             .venv-fuzz/bin/python -m pip install --quiet atheris numpy cffi meson ninja tqdm
         fi
-        if [ ! -d build-rel/meson-private ]; then
+        if [ -d build-rel/meson-private ]; then
+            # tools/run_valgrind.sh shares build-rel and makes it with -Dpython=false
+            PATH="$root/.venv-fuzz/bin:$PATH" meson setup --reconfigure build-rel \
+                -Dpython=true >/dev/null
+        else
             PATH="$root/.venv-fuzz/bin:$PATH" meson setup build-rel -Dbuildtype=release \
                 -Dpython=true -Dtests=false >/dev/null
         fi
@@ -85,12 +107,12 @@ for t in "${targets[@]}"; do
         # loader's prints
         rc=0
         PYTHONPATH="$root/build-rel" nice -n 19 .venv-fuzz/bin/python -P \
-            tests/fuzz/fuzz_case.py -max_total_time="$seconds" -timeout=60 \
+            "tests/fuzz/fuzz_$t.py" -max_total_time="$seconds" -timeout=60 \
             -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="build-fuzz/crashes/$t/" \
-            "build-fuzz/corpus/$t" tests/fuzz/corpus/$t > build-fuzz/fuzz_case.log 2>&1 || rc=$?
+            "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" > "build-fuzz/fuzz_$t.log" 2>&1 || rc=$?
         grep -E "^#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed|stat::new_units|Uncaught|Error" \
-            build-fuzz/fuzz_case.log | tail -n 8
-        [ $rc = 0 ] || { echo "fuzz_case stopped on a finding (exit $rc): build-fuzz/fuzz_case.log"; status=1; }
+            "build-fuzz/fuzz_$t.log" | tail -n 8
+        [ $rc = 0 ] || { echo "fuzz_$t stopped on a finding (exit $rc): build-fuzz/fuzz_$t.log"; status=1; }
         continue
     fi
     clang "${flags[@]}" $cflags_hdf5 -fsanitize=fuzzer "tests/fuzz/fuzz_$t.c" "${libs[@]}" \

@@ -5,7 +5,8 @@
 #
 # installs the build dependencies (apt), builds libsph and pysph_front into a
 # virtual environment .venv (pip install .), and runs the default case, the
-# 2D drop formation (sph run).  Re-running it is safe.
+# 2D drop formation (sph run).  Re-running it is safe: a run already in the
+# output folder is kept (pass --force to replace it, --out DIR to run beside it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source tools/setup_env.sh
@@ -14,12 +15,25 @@ sph_install_debs
 sph_make_venv .venv
 echo "== building and installing libsph + pysph_front (pip install .)"
 .venv/bin/python -m pip install --quiet .
-echo "== running the default case: sph run $*"
-.venv/bin/sph run "$@"
-
 out=runs/drop2d
 prev=""
-for a in "$@"; do [ "$prev" = "--out" ] && out=$a; prev=$a; done
+asked=""     # --force or a restart: the user chose what happens to the folder
+for a in "$@"; do
+    [ "$prev" = "--out" ] && out=$a
+    case $a in --force|--restart|--restart-in-place) asked=1 ;; esac
+    prev=$a
+done
+held=no      # whether $out holds a run (pysph_front.run_folder decides, as sph run does)
+[ -n "$asked" ] || held=$(.venv/bin/python -P -c 'import sys
+from pysph_front.run_folder import run_files
+print("yes" if run_files(sys.argv[1]) else "no")' "$out")
+if [ "$held" = yes ]; then
+    echo "== $out already holds a run (kept): bash tools/quickstart.sh --force runs it again,"
+    echo "   replacing it; --out DIR runs beside it"
+else
+    echo "== running the default case: sph run $*"
+    .venv/bin/sph run "$@"
+fi
 cat <<MSG
 
 Done.  Outputs are in $out/:

@@ -18,7 +18,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || { echo "error: valgrind not found" >&2; exit 1; }
 if [ -x .venv/bin/meson ]; then export PATH="$PWD/.venv/bin:$PATH"; fi
-if [ ! -d build-rel/meson-private ]; then
+if [ -d build-rel/meson-private ]; then
+    # tools/fuzz.sh shares build-rel and may have made it with -Dtests=false,
+    # which would leave nothing to run
+    meson setup --reconfigure build-rel -Dtests=true >/dev/null
+else
     meson setup build-rel -Dpython=false -Dtests=true >/dev/null
 fi
 ninja -C build-rel >/dev/null

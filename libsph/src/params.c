@@ -226,8 +226,10 @@ SPH_API int sph_param_info(const sph_sim *sim, const char *key, double *lo,
 typedef struct option_row {
     const char *key;
     size_t offset;                /* into sim_options (int), or SIZE_MAX */
-    const char *const *choices;   /* NULL-terminated; NULL: custom parser */
+    const char *const *choices;   /* NULL-terminated, the default first */
+    int axes;                     /* also takes distinct axis letters (periodic) */
     int frozen_after_init;
+    const char *description;
 } option_row;
 
 static const char *const density_choices[] = {"continuity", "summation", "normalized", NULL};
@@ -235,15 +237,22 @@ static const char *const heat_choices[] = {"single_step", "two_step", "none", NU
 static const char *const integrator_choices[] = {"leapfrog", "midpoint", NULL};
 static const char *const thermostat_choices[] = {"none", "scaling", "absolute", NULL};
 static const char *const tdens_choices[] = {"short", "long", NULL};
+static const char *const periodic_choices[] = {"none", NULL};
 
 #define OOFF(field) offsetof(sim_options, field)
 static const option_row option_table[] = {
-    {"density", OOFF(density), density_choices, 0},
-    {"heat_flux", OOFF(heat_flux), heat_choices, 0},
-    {"integrator", OOFF(integrator), integrator_choices, 0},
-    {"thermostat", OOFF(thermostat), thermostat_choices, 0},
-    {"temperature_density", OOFF(temperature_density), tdens_choices, 1},
-    {"periodic", (size_t)-1, NULL, 1},
+    {"density", OOFF(density), density_choices, 0, 0,
+     "density: continuity equation, summation, or summation normalised by sum m/rho W"},
+    {"heat_flux", OOFF(heat_flux), heat_choices, 0, 0,
+     "heat conduction: single-step (Cleary & Monaghan) or two-step (flux vector) form, or none"},
+    {"integrator", OOFF(integrator), integrator_choices, 0, 0,
+     "time integrator: kick-drift-kick leapfrog or the midpoint scheme (two evaluations)"},
+    {"thermostat", OOFF(thermostat), thermostat_choices, 0, 0,
+     "thermostat: none, scaling towards thermostat_T (tau), or absolute (T set to it)"},
+    {"temperature_density", OOFF(temperature_density), tdens_choices, 0, 1,
+     "density the temperature is read with: short (rho) or long (rhoH, cohesive EOS only)"},
+    {"periodic", (size_t)-1, periodic_choices, 1, 1,
+     "periodic axes: none, or distinct axis letters below dim (x, xy, xz, xyz, ...)"},
 };
 #define NOPTION (sizeof option_table / sizeof option_table[0])
 
@@ -310,7 +319,7 @@ SPH_API int sph_set_option(sph_sim *sim, const char *key, const char *value)
     }
     if (sim->initialised && r->frozen_after_init)
         return sim_fail(sim, SPH_ERR_STATE, "option '%s' is fixed once sph_init has run", key);
-    if (!r->choices) {
+    if (r->axes) {
         unsigned mask;
         rc = parse_periodic(sim, value, &mask);
         if (rc)
@@ -344,7 +353,7 @@ SPH_API int sph_get_option(const sph_sim *sim, const char *key, char *buf, size_
         return sim_fail(s, SPH_ERR_UNKNOWN_KEY, "unknown option '%s'", key);
     char val[8] = "";
     const char *text = val;
-    if (!r->choices) {
+    if (r->axes) {
         size_t k = 0;
         for (int d = 0; d < 3; d++)
             if (sim->opt.periodic & (1u << d))
@@ -362,6 +371,82 @@ SPH_API int sph_get_option(const sph_sim *sim, const char *key, char *buf, size_
     return SPH_OK;
 }
 
+/* ---- descriptions without a simulation (zstd's ZSTD_cParam_getBounds) ---- */
+
+/* A description struct starts with its size, set by the caller (as
+ * sph_diag): a struct of another version is refused, never half written. */
+static int desc_check(const size_t *size, size_t expected)
+{
+    if (!size)
+        return SPH_ERR_NULL;
+    return *size == expected ? SPH_OK : SPH_ERR_SIZE;
+}
+
+SPH_API size_t sph_param_count(void) { return NPARAM; }
+
+SPH_API int sph_param_describe(size_t index, sph_param_desc *out)
+{
+    int rc = desc_check(out ? &out->size : NULL, sizeof *out);
+    if (rc)
+        return rc;
+    if (index >= NPARAM)
+        return SPH_ERR_RANGE;
+    const param_row *r = &param_table[index];
+    out->name = r->key;
+    out->min = r->lo;
+    out->max = r->hi;
+    out->def = r->def;
+    out->flags = (r->lo_open ? SPH_KEY_MIN_OPEN : 0u) | (r->hi_open ? SPH_KEY_MAX_OPEN : 0u) |
+                 (r->integer ? SPH_KEY_INTEGER : 0u) |
+                 (r->frozen_after_init ? SPH_KEY_FROZEN : 0u);
+    out->description = r->description;
+    return SPH_OK;
+}
+
+SPH_API size_t sph_eos_param_count(const sph_eos_type *eos)
+{
+    return eos && eos->nparams > 0 ? (size_t)eos->nparams : 0;
+}
+
+SPH_API int sph_eos_param_describe(const sph_eos_type *eos, size_t index, sph_param_desc *out)
+{
+    int rc = desc_check(out ? &out->size : NULL, sizeof *out);
+    if (rc)
+        return rc;
+    if (!eos)
+        return SPH_ERR_NULL;
+    if (index >= sph_eos_param_count(eos))
+        return SPH_ERR_RANGE;
+    out->name = eos->param_names[index];
+    out->min = eos->param_min[index];
+    out->max = eos->param_max[index];
+    out->def = eos->param_defaults[index];
+    out->flags = SPH_KEY_FROZEN;  /* closed range, fixed once initialised */
+    out->description = "equation-of-state parameter";
+    return SPH_OK;
+}
+
+SPH_API size_t sph_option_count(void) { return NOPTION; }
+
+SPH_API int sph_option_describe(size_t index, sph_option_desc *out)
+{
+    int rc = desc_check(out ? &out->size : NULL, sizeof *out);
+    if (rc)
+        return rc;
+    if (index >= NOPTION)
+        return SPH_ERR_RANGE;
+    const option_row *r = &option_table[index];
+    size_t n = 0;
+    while (r->choices[n])
+        n++;
+    out->name = r->key;
+    out->choices = r->choices;
+    out->nchoices = n;
+    out->flags = (r->axes ? SPH_KEY_AXES : 0u) | (r->frozen_after_init ? SPH_KEY_FROZEN : 0u);
+    out->description = r->description;
+    return SPH_OK;
+}
+
 /* ---- whole-set validation before init ----------------------------------- */
 
 int params_finalise(sph_sim *sim)
@@ -371,6 +456,14 @@ int params_finalise(sph_sim *sim)
         return sim_fail(sim, SPH_ERR_RANGE, "parameter 'h' must be set (> 0) before sph_init");
     if (p->H == 0.0)
         p->H = 2.0 * p->h;
+    /* the cohesive pass is the long-range one (METHOD.md section 3): an H
+     * below h is a typo (h and H swapped), not a model; without cohesion H
+     * is not used */
+    if (sim->eos->cohesive && p->H < p->h)
+        return sim_fail(sim, SPH_ERR_RANGE,
+                        "parameter 'H' must be in [h, inf) = [%g, inf) (or 0 for 2 h) when "
+                        "the EOS has a cohesive part, got %g",
+                        p->h, p->H);
     if (sim->opt.thermostat != THERMOSTAT_NONE && isnan(p->thermostat_T))
         return sim_fail(sim, SPH_ERR_RANGE,
                         "parameter 'thermostat_T' must be set (> 0) when option 'thermostat' "

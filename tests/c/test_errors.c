@@ -5,6 +5,7 @@
  * particle and quantity and keeps the last good state.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
@@ -195,9 +196,32 @@ static void blow_up(void)
     sph_sim_destroy(&sim);
 }
 
+/* sph_dependency_version: "MAJOR.MINOR.RELEASE" of HDF5 and GSL, header and
+ * library, and the documented errors */
+static void dependency_versions(void)
+{
+    const char *names[] = {"hdf5", "gsl"};
+    for (int k = 0; k < 2; k++)
+        for (int which = 0; which < 2; which++) {
+            char buf[64];
+            unsigned major, minor;
+            CHECK_OK(sph_dependency_version(names[k], which, buf, sizeof buf));
+            CHECK(sscanf(buf, "%u.%u", &major, &minor) == 2);
+            CHECK(major >= 1 && strlen(buf) >= 3);
+            char tiny[3];
+            CHECK(sph_dependency_version(names[k], which, tiny, sizeof tiny) == SPH_ERR_SIZE);
+        }
+    char buf[64];
+    CHECK(sph_dependency_version("zlib", 0, buf, sizeof buf) == SPH_ERR_UNKNOWN_KEY);
+    CHECK(sph_dependency_version("gsl", 2, buf, sizeof buf) == SPH_ERR_RANGE);
+    CHECK(sph_dependency_version(NULL, 0, buf, sizeof buf) == SPH_ERR_NULL);
+    CHECK(sph_dependency_version("gsl", 0, NULL, 8) == SPH_ERR_NULL);
+}
+
 int main(void)
 {
     create_errors();
+    dependency_versions();
     parameter_errors();
     particle_errors();
     blow_up();

@@ -207,6 +207,25 @@ static void smoothing_lengths(void)
     CHECK_OK(sph_get_param(sim, "H", &H));
     CHECK(H == 2.0);
     sph_sim_destroy(&sim);
+    /* H < h with a cohesive EOS (vdw): refused at init, naming H and the
+     * range; H = h and an EOS without cohesion are fine */
+    const double Hs[] = {0.5, 1.0, 0.5};
+    const char *eos[] = {"vdw", "vdw", "ideal_gas"};
+    for (int k = 0; k < 3; k++) {
+        CHECK_OK(sph_sim_create(2, &sim));
+        CHECK_OK(sph_set_eos(sim, eos[k]));
+        CHECK_OK(sph_set_param(sim, "h", 1.0));
+        CHECK_OK(sph_set_param(sim, "H", Hs[k]));
+        CHECK_OK(sph_add_particles(sim, 2, pos, NULL, m, T));
+        if (k == 0) {
+            CHECK(sph_init(sim) == SPH_ERR_RANGE);
+            CHECK(strstr(sph_last_error(sim), "'H' must be in [h, inf) = [1, inf)") != NULL);
+            CHECK(strstr(sph_last_error(sim), "got 0.5") != NULL);
+        } else {
+            CHECK_OK(sph_init(sim));
+        }
+        sph_sim_destroy(&sim);
+    }
 
     /* an h so small or so large the kernel cannot be sampled: a clear error
      * (found by fuzz_params: h = 1e-320 made r/h NaN) */

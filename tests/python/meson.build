@@ -21,6 +21,12 @@ python_tests = {
   'packaging': 'test_packaging.py',
   'faults': 'test_faults.py',              # issue 7
   'fuzz_case': 'test_fuzz_case.py',        # issue 7: tests/fuzz/corpus/case replayed
+  'run_safety': 'test_run_safety.py',      # issue 11: no run lost or mixed
+  'particle_files': 'test_particle_files.py',   # issue 11: [particles] shape = "file"
+  'cli_values': 'test_cli_values.py',      # issue 11: bad values are clear errors, exit 2
+  'progress': 'test_progress.py',          # issue 11: progress bar or log lines
+  'fuzz_cli': 'test_fuzz_cli.py',          # issue 11: tests/fuzz/corpus/cli replayed
+  'plots': 'test_plots.py',                # issue 11: plot sets with the analytic answers, movie
 }
 slow_python_tests = {
   'drop2d_default': 'test_slow_drop2d.py',

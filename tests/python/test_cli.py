@@ -55,16 +55,20 @@ def test_default_run_writes_everything(tmp_path):
     r = sph("plot", out)
     assert (out / "particles.png").exists() and "particles.png" in r.stdout
 
-    # restart continues in the snapshot's folder, keeping the earlier snapshots
+    # restart continues in a new folder beside the snapshot, the earlier run untouched
     r = sph("run", "--restart", out / "snapshot_0000040.h5", "--steps", "30",
             "--snapshot-every", "0.2", "--no-plots", cwd=tmp_path)
     snaps = sorted(p.name for p in out.glob("snapshot_*.h5"))
     assert snaps == ["snapshot_0000000.h5", "snapshot_0000020.h5", "snapshot_0000040.h5",
-                     "snapshot_0000060.h5", "snapshot_0000070.h5"]
-    s = json.loads((out / "summary.json").read_text())
-    assert s["step"] == 70 and s["steps_run"] == 30
-    xdmf = (out / "drop2d.xdmf").read_text()
-    assert "snapshot_0000000.h5" in xdmf and "snapshot_0000070.h5" in xdmf
+                     "snapshot_0000060.h5"]
+    assert json.loads((out / "summary.json").read_text())["step"] == 60
+    cont = out / "restart_0000040"
+    assert sorted(p.name for p in cont.glob("snapshot_*.h5")) == [
+        "snapshot_0000040.h5", "snapshot_0000060.h5", "snapshot_0000070.h5"]
+    s = json.loads((cont / "summary.json").read_text())
+    assert s["step"] == 70 and s["steps_run"] == 30 and s["case"] == "drop2d"
+    xdmf = (cont / "drop2d.xdmf").read_text()
+    assert "snapshot_0000040.h5" in xdmf and "snapshot_0000070.h5" in xdmf
 
 
 def test_restart_is_identical_to_a_straight_run(tmp_path):

@@ -130,7 +130,7 @@ def test_state_errors():
         with pytest.raises(sph.StateError):
             sim.step(1)                           # before init
         sim.init()
-        with pytest.raises(sph.StateError, match="after sph_init"):
+        with pytest.raises(sph.StateError, match=r"add_particles\(\): not allowed after init\(\)"):
             sim.add_particles([[100.0, 100.0]], temperature=0.2)
         with pytest.raises(sph.StateError, match="fixed"):
             sim.set(h=1.2)
@@ -155,14 +155,17 @@ def test_snapshot_errors(tmp_path, drop):
     with pytest.raises(sph.SnapshotIOError) as info:
         sph.Simulation.read(junk)
     assert info.value.status == "SPH_ERR_FORMAT"
-    h5py = pytest.importorskip("h5py")
+    with pytest.raises(sph.SnapshotIOError, match="x.h5"):
+        drop.write(tmp_path / "no" / "such" / "x.h5")
+    still_usable(drop)
+
+
+def test_snapshot_read_rejects_an_hdf5_file_that_is_no_snapshot(tmp_path):
+    h5py = pytest.importorskip("h5py")      # a test dependency (tools/run_tests.sh)
     with h5py.File(tmp_path / "other.h5", "w") as f:
         f["x"] = np.arange(3)
     with pytest.raises(sph.SnapshotIOError):
         sph.Simulation.read(tmp_path / "other.h5")
-    with pytest.raises(sph.SnapshotIOError, match="x.h5"):
-        drop.write(tmp_path / "no" / "such" / "x.h5")
-    still_usable(drop)
 
 
 def test_kernel_w_errors():

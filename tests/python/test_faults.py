@@ -139,7 +139,7 @@ def test_sigterm_writes_a_final_snapshot_and_restarts(tmp_path):
         assert back.step_count == s["step"]
     r = sph_cmd("run", "--restart", final, "--steps", 5, "--no-plots")
     assert r.returncode == 0, r.stderr
-    assert (out / f"snapshot_{s['step'] + 5:07d}.h5").exists()
+    assert (out / f"restart_{s['step']:07d}" / f"snapshot_{s['step'] + 5:07d}.h5").exists()
 
 
 def test_sigkill_mid_run_leaves_a_restartable_snapshot(tmp_path):

@@ -27,9 +27,10 @@
  *     test_threads_mixed.c: four at once give bit for bit the results of
  *     the same four one after the other).
  *   - sph_kernel_find/count/at, sph_eos_find/count/at, sph_kernel_register,
- *     sph_eos_register, sph_strerror, sph_version_*, sph_vdw_binodal,
- *     sph_option_key, sph_field_count/at/find, sph_kernel_w/dw/d2w/support,
- *     sph_kernel_type_name and sph_eos_type_name are thread-safe (the
+ *     sph_eos_register, sph_strerror, sph_version_*, sph_dependency_version,
+ *     sph_vdw_binodal, sph_option_key, sph_field_count/at/find,
+ *     sph_kernel_w/dw/d2w/support, sph_kernel_type_name and
+ *     sph_eos_type_name are thread-safe (the
  *     registries are guarded by a mutex; everything else reads immutable
  *     tables).
  *   - sph_write_snapshot, sph_read_snapshot and sph_write_xdmf serialise
@@ -97,6 +98,13 @@ typedef struct sph_eos_type sph_eos_type;         /* see sph_plugin.h */
 /* ---- version ------------------------------------------------------------- */
 SPH_API int sph_version_number(void);      /* SPH_VERSION_NUMBER of the library */
 SPH_API const char *sph_version_string(void); /* "MAJOR.MINOR.PATCH"           */
+/* The version "MAJOR.MINOR.RELEASE" of a library libsph uses, name "hdf5"
+ * or "gsl": which = 0 the headers libsph was compiled against, 1 the library
+ * it runs with (they differ when a shared library was upgraded under an
+ * installed libsph).  Writes it with its '\0' into buf (size bytes):
+ * SPH_ERR_SIZE if it does not fit, SPH_ERR_UNKNOWN_KEY for another name,
+ * SPH_ERR_RANGE for another which, SPH_ERR_NULL for a NULL name or buf. */
+SPH_API int sph_dependency_version(const char *name, int which, char *buf, size_t size);
 
 /* ---- errors -------------------------------------------------------------- */
 SPH_API const char *sph_strerror(int code);
