@@ -12,6 +12,7 @@ c_tests = {
   'threads': 'c/test_threads.c',
   'user_tables': 'c/test_user_tables.c',
   'thermostat_force': 'c/test_thermostat_force.c',
+  'key_tables': 'c/test_key_tables.c',
 }
 foreach name, src : c_tests
   exe = executable('test_' + name, src, 'c/check.c',

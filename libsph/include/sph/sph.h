@@ -29,6 +29,8 @@
  *   - sph_kernel_find/count/at, sph_eos_find/count/at, sph_kernel_register,
  *     sph_eos_register, sph_strerror, sph_version_*, sph_dependency_version,
  *     sph_vdw_binodal, sph_option_key, sph_field_count/at/find,
+ *     sph_param_count/describe, sph_eos_param_count/describe,
+ *     sph_option_count/describe,
  *     sph_kernel_w/dw/d2w/support, sph_kernel_type_name and
  *     sph_eos_type_name are thread-safe (the
  *     registries are guarded by a mutex; everything else reads immutable
@@ -154,6 +156,53 @@ SPH_API const char *sph_option_key(size_t index);
 /* Valid range [lo, hi] and default of a parameter key. */
 SPH_API int sph_param_info(const sph_sim *sim, const char *key, double *lo,
                            double *hi, double *def, const char **description);
+
+/* ---- key tables without a simulation ------------------------------------
+ * The parameter and option keys with their bounds and flags, from the
+ * library's own tables (after zstd's ZSTD_cParam_getBounds): a front end
+ * lists and checks keys without creating a simulation.  Each description
+ * struct starts with its size, which the caller sets to sizeof the struct
+ * (as sph_diag); a size that does not match is SPH_ERR_SIZE, an index past
+ * the end SPH_ERR_RANGE, a NULL out (or eos) SPH_ERR_NULL.  The strings are
+ * static (the EOS ones belong to its table). */
+enum sph_key_flag {
+    SPH_KEY_MIN_OPEN = 1,    /* min itself is outside the range: (min, ...  */
+    SPH_KEY_MAX_OPEN = 2,    /* max itself is outside the range: ..., max)  */
+    SPH_KEY_INTEGER = 4,     /* whole numbers only                          */
+    SPH_KEY_FROZEN = 8,      /* fixed once sph_init has run (SPH_ERR_STATE) */
+    SPH_KEY_AXES = 16        /* option: besides its choices, distinct axis
+                                letters below dim ("x", "xz", ...)          */
+};
+typedef struct sph_param_desc {
+    size_t size;             /* set to sizeof(sph_param_desc) by the caller */
+    const char *name;        /* the key of sph_set_param                    */
+    double min, max;         /* valid range, -inf / inf where unbounded     */
+    double def;              /* default; NaN: none (h must be set; unset box
+                                bounds and thermostat_T)                    */
+    unsigned flags;          /* SPH_KEY_*                                   */
+    const char *description;
+} sph_param_desc;
+/* The general parameters (the same keys, in the same order, as
+ * sph_param_key lists before the EOS's own). */
+SPH_API size_t sph_param_count(void);
+SPH_API int sph_param_describe(size_t index, sph_param_desc *out);
+/* The parameters of an EOS table (closed ranges, always SPH_KEY_FROZEN);
+ * a NULL eos has none. */
+SPH_API size_t sph_eos_param_count(const sph_eos_type *eos);
+SPH_API int sph_eos_param_describe(const sph_eos_type *eos, size_t index,
+                                   sph_param_desc *out);
+typedef struct sph_option_desc {
+    size_t size;             /* set to sizeof(sph_option_desc) by the caller */
+    const char *name;        /* the key of sph_set_option                   */
+    const char *const *choices; /* nchoices values, NULL-terminated; the
+                                   first is the default                     */
+    size_t nchoices;
+    unsigned flags;          /* SPH_KEY_FROZEN, SPH_KEY_AXES                */
+    const char *description;
+} sph_option_desc;
+/* The options, in sph_option_key's order. */
+SPH_API size_t sph_option_count(void);
+SPH_API int sph_option_describe(size_t index, sph_option_desc *out);
 
 /* ---- particles ----------------------------------------------------------- */
 /* Append n particles.  pos and vel are row-major n x dim (vel may be NULL for
