@@ -31,6 +31,7 @@ sph_sources = files(
   'src/neighbours.c',
   'src/halos.c',
   'src/rates.c',
+  'src/physics/passes.c',
   'src/eos_update.c',
   'src/integrate.c',
   'src/diagnostics.c',

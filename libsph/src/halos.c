@@ -65,13 +65,30 @@ static int add_image(sph_sim *sim, size_t i, int d, double s)
     return SPH_OK;
 }
 
+/* Copy owners' x (+ shift), v, m, rho, e, id into their halos. */
+static void halos_refresh_positions(sph_sim *sim)
+{
+    particle_arrays *pa = &sim->pa;
+    for (size_t k = 0; k < sim->n_total - sim->n_owned; k++) {
+        size_t h = sim->n_owned + k, s = sim->halo_src[k];
+        for (int d = 0; d < 3; d++) {
+            pa->x[d][h] = pa->x[d][s] + sim->halo_shift[d][k];
+            pa->v[d][h] = pa->v[d][s];
+        }
+        pa->m[h] = pa->m[s];
+        pa->rho[h] = pa->rho[s];
+        pa->e[h] = pa->e[s];
+        pa->id[h] = pa->id[s];
+    }
+}
+
 int halos_build(sph_sim *sim)
 {
     wrap_owned(sim);
     sim->n_total = sim->n_owned;
     if (!sim->opt.periodic)
         return SPH_OK;
-    double width = sim->kernel->support * fmax(sim->par.h, sim->eos->cohesive ? sim->par.H : sim->par.h);
+    double width = sim_interaction_radius(sim);
     for (int d = 0; d < sim->dim; d++) {
         if (!(sim->opt.periodic & (1u << d)))
             continue;
@@ -93,22 +110,6 @@ int halos_build(sph_sim *sim)
     }
     halos_refresh_positions(sim);
     return SPH_OK;
-}
-
-void halos_refresh_positions(sph_sim *sim)
-{
-    particle_arrays *pa = &sim->pa;
-    for (size_t k = 0; k < sim->n_total - sim->n_owned; k++) {
-        size_t h = sim->n_owned + k, s = sim->halo_src[k];
-        for (int d = 0; d < 3; d++) {
-            pa->x[d][h] = pa->x[d][s] + sim->halo_shift[d][k];
-            pa->v[d][h] = pa->v[d][s];
-        }
-        pa->m[h] = pa->m[s];
-        pa->rho[h] = pa->rho[s];
-        pa->e[h] = pa->e[s];
-        pa->id[h] = pa->id[s];
-    }
 }
 
 void halos_copy(sph_sim *sim, double *arr)

@@ -199,7 +199,7 @@ static int midpoint_step(sph_sim *sim, double dt)
     return evaluate(sim);
 }
 
-int thermostat_apply(sph_sim *sim)
+static int thermostat_apply(sph_sim *sim)
 {
     const sim_params *p = &sim->par;
     if (sim->opt.thermostat == THERMOSTAT_NONE || !(sim->time < p->thermostat_until))

@@ -6,6 +6,20 @@
  */
 #include <string.h>
 #include "parallel.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+int sim_thread_count(const sph_sim *sim)
+{
+#ifdef _OPENMP
+    int t = (int)sim->par.threads;
+    return t > 0 ? t : omp_get_max_threads();
+#else
+    (void)sim;
+    return 1;
+#endif
+}
 
 /* dst[k][0 .. n-1] = src[k][0 .. n-1], or 0 when src is NULL. */
 static void fill_blocks(const sph_sim *sim, double *const *dst, double *const *src, int count,

@@ -449,6 +449,12 @@ SPH_API int sph_option_describe(size_t index, sph_option_desc *out)
 
 /* ---- whole-set validation before init ----------------------------------- */
 
+double sim_interaction_radius(const sph_sim *sim)
+{
+    const sim_params *p = &sim->par;
+    return sim->kernel->support * fmax(p->h, sim->eos->cohesive ? p->H : p->h);
+}
+
 int params_finalise(sph_sim *sim)
 {
     sim_params *p = &sim->par;
@@ -468,7 +474,7 @@ int params_finalise(sph_sim *sim)
         return sim_fail(sim, SPH_ERR_RANGE,
                         "parameter 'thermostat_T' must be set (> 0) when option 'thermostat' "
                         "is not 'none'");
-    double support = sim->kernel->support * fmax(p->h, sim->eos->cohesive ? p->H : p->h);
+    double support = sim_interaction_radius(sim);
     for (int d = 0; d < sim->dim; d++) {
         if (!(sim->opt.periodic & (1u << d)))
             continue;

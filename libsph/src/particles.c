@@ -6,32 +6,38 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "base/static_assert.h"
 #include "parallel.h"
 #include "sim.h"
 
-/* Every double array of particle_arrays, for growth and freeing. */
-static int double_arrays(particle_arrays *pa, double **out[], int max)
-{
-    int n = 0;
-    for (int d = 0; d < 3; d++) {
-        out[n++] = &pa->x[d];
-        out[n++] = &pa->v[d];
-        out[n++] = &pa->a[d];
-        out[n++] = &pa->q[d];
-        out[n++] = &pa->xs[d];
-    }
-    double **scalars[] = {&pa->m, &pa->rho, &pa->rhoH, &pa->drho, &pa->e, &pa->de,
-                          &pa->T, &pa->p, &pa->pc, &pa->cs, &pa->wsum, &pa->nnb, &pa->R,
-                          &pa->pcr};
-    for (size_t k = 0; k < sizeof scalars / sizeof scalars[0]; k++)
-        out[n++] = scalars[k];
-    for (int k = 0; k < 9; k++)
-        out[n++] = &pa->S[k];
-    (void)max;
-    return n;
-}
+/* Every double array of particle_arrays, as (member, pointers in it): the
+ * one list growth, freeing and the re-sort walk. */
+#define PARTICLE_DOUBLE_ARRAYS(X)                                                          \
+    X(x, 3) X(v, 3) X(a, 3) X(xs, 3) X(m, 1) X(rho, 1) X(rhoH, 1) X(drho, 1) X(e, 1)       \
+    X(de, 1) X(T, 1) X(p, 1) X(pc, 1) X(cs, 1) X(gradv, 9) X(sr2, 9) X(pr2, 1) X(q, 3)      \
+    X(rho_sum, 1) X(wsum, 1) X(R, 1) X(nnb, 1) X(pcr, 1)
 
-#define MAX_ARRAYS 40
+typedef struct array_row {
+    size_t offset; /* of the member in particle_arrays */
+    int count;
+} array_row;
+#define ARRAY_ROW(member, n) {offsetof(particle_arrays, member), n},
+static const array_row double_arrays[] = {PARTICLE_DOUBLE_ARRAYS(ARRAY_ROW)};
+#define N_ROWS (sizeof double_arrays / sizeof double_arrays[0])
+
+/* A member left out of the list would never be grown: the list and the
+ * struct must account for the same bytes (cap, the double pointers, id). */
+#define PLUS_COUNT(member, n) +n
+SPH_STATIC_ASSERT(sizeof(particle_arrays) == sizeof(size_t) +
+                      (0 PARTICLE_DOUBLE_ARRAYS(PLUS_COUNT)) * sizeof(double *) +
+                      sizeof(int64_t *),
+                  every_particle_array_is_listed);
+
+/* The k-th pointer of row r. */
+static double **array_slot(particle_arrays *pa, size_t r, int k)
+{
+    return (double **)((char *)pa + double_arrays[r].offset) + k;
+}
 
 int particles_reserve(sph_sim *sim, size_t cap)
 {
@@ -40,16 +46,16 @@ int particles_reserve(sph_sim *sim, size_t cap)
         return SPH_OK;
     if (cap > ((size_t)-1) / (16 * sizeof(double)))
         return sim_fail(sim, SPH_ERR_NOMEM, "cannot hold %zu particles", cap);
-    double **arr[MAX_ARRAYS];
-    int na = double_arrays(pa, arr, MAX_ARRAYS);
-    for (int k = 0; k < na; k++) {
-        double *p = realloc(*arr[k], cap * sizeof(double));
-        if (!p)
-            return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
-        /* zero the new tail so no field is ever read uninitialised */
-        memset(p + pa->cap, 0, (cap - pa->cap) * sizeof(double));
-        *arr[k] = p;
-    }
+    for (size_t r = 0; r < N_ROWS; r++)
+        for (int k = 0; k < double_arrays[r].count; k++) {
+            double **slot = array_slot(pa, r, k);
+            double *p = realloc(*slot, cap * sizeof(double));
+            if (!p)
+                return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
+            /* zero the new tail so no field is ever read uninitialised */
+            memset(p + pa->cap, 0, (cap - pa->cap) * sizeof(double));
+            *slot = p;
+        }
     int64_t *id = realloc(pa->id, cap * sizeof *id);
     if (!id)
         return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
@@ -61,30 +67,46 @@ int particles_reserve(sph_sim *sim, size_t cap)
 
 void particles_free(particle_arrays *pa)
 {
-    double **arr[MAX_ARRAYS];
-    int na = double_arrays(pa, arr, MAX_ARRAYS);
-    for (int k = 0; k < na; k++)
-        free(*arr[k]);
+    for (size_t r = 0; r < N_ROWS; r++)
+        for (int k = 0; k < double_arrays[r].count; k++)
+            free(*array_slot(pa, r, k));
     free(pa->id);
     memset(pa, 0, sizeof *pa);
 }
 
 /* ---- last good state ---------------------------------------------------- */
 
+/* The state an integrator step starts from, as (member, pointers in it):
+ * the members of state_backup, each paired with its particle_arrays
+ * namesake. */
+#define BACKED_UP_ARRAYS(X) \
+    X(x, 3) X(v, 3) X(a, 3) X(xs, 3) X(rho, 1) X(drho, 1) X(e, 1) X(de, 1) X(rhoH, 1)
+enum { N_BACKUP = 0 BACKED_UP_ARRAYS(PLUS_COUNT) };
+SPH_STATIC_ASSERT(sizeof(state_backup) == sizeof(size_t) + N_BACKUP * sizeof(double *) +
+                      sizeof(int64_t *) + 2 * sizeof(double) + sizeof(long),
+                  every_backup_array_is_listed);
+
+/* The backup's array pointers (out[N_BACKUP]), in BACKED_UP_ARRAYS order. */
 static int backup_arrays(state_backup *b, double **out[])
 {
     int n = 0;
-    for (int d = 0; d < 3; d++) {
-        out[n++] = &b->x[d];
-        out[n++] = &b->v[d];
-        out[n++] = &b->a[d];
-        out[n++] = &b->xs[d];
-    }
-    out[n++] = &b->rho;
-    out[n++] = &b->drho;
-    out[n++] = &b->e;
-    out[n++] = &b->de;
-    out[n++] = &b->rhoH;
+#define BACKUP_SLOTS(member, count)     \
+    for (int k = 0; k < (count); k++)   \
+        out[n++] = (double **)&b->member + k;
+    BACKED_UP_ARRAYS(BACKUP_SLOTS)
+#undef BACKUP_SLOTS
+    return n;
+}
+
+/* The live arrays in the same order. */
+static int state_arrays(particle_arrays *pa, double *out[])
+{
+    int n = 0;
+#define STATE_SLOTS(member, count)      \
+    for (int k = 0; k < (count); k++)   \
+        out[n++] = ((double **)&pa->member)[k];
+    BACKED_UP_ARRAYS(STATE_SLOTS)
+#undef STATE_SLOTS
     return n;
 }
 
@@ -93,7 +115,7 @@ static int backup_reserve(sph_sim *sim, size_t cap)
     state_backup *b = &sim->backup;
     if (cap <= b->cap)
         return SPH_OK;
-    double **arr[24];
+    double **arr[N_BACKUP];
     int na = backup_arrays(b, arr);
     for (int k = 0; k < na; k++) {
         double *p = realloc(*arr[k], cap * sizeof(double));
@@ -111,31 +133,12 @@ static int backup_reserve(sph_sim *sim, size_t cap)
 
 void backup_free(state_backup *b)
 {
-    double **arr[24];
+    double **arr[N_BACKUP];
     int na = backup_arrays(b, arr);
     for (int k = 0; k < na; k++)
         free(*arr[k]);
     free(b->id);
     memset(b, 0, sizeof *b);
-}
-
-/* The state an integrator step starts from: the backup pairs with the live
- * arrays one to one (same order as backup_arrays). */
-static int state_arrays(particle_arrays *pa, double *out[])
-{
-    int n = 0;
-    for (int d = 0; d < 3; d++) {
-        out[n++] = pa->x[d];
-        out[n++] = pa->v[d];
-        out[n++] = pa->a[d];
-        out[n++] = pa->xs[d];
-    }
-    out[n++] = pa->rho;
-    out[n++] = pa->drho;
-    out[n++] = pa->e;
-    out[n++] = pa->de;
-    out[n++] = pa->rhoH;
-    return n;
 }
 
 int backup_save(sph_sim *sim)
@@ -144,8 +147,8 @@ int backup_save(sph_sim *sim)
     int rc = backup_reserve(sim, n > 0 ? n : 1);
     if (rc)
         return rc;
-    double **dst[24];
-    double *src[24], *to[24];
+    double **dst[N_BACKUP];
+    double *src[N_BACKUP], *to[N_BACKUP];
     int na = backup_arrays(&sim->backup, dst);
     state_arrays(&sim->pa, src);
     for (int k = 0; k < na; k++)
@@ -161,8 +164,8 @@ int backup_save(sph_sim *sim)
 void backup_restore(sph_sim *sim)
 {
     size_t n = sim->n_owned;
-    double **src[24];
-    double *dst[24], *from[24];
+    double **src[N_BACKUP];
+    double *dst[N_BACKUP], *from[N_BACKUP];
     int na = backup_arrays(&sim->backup, src);
     state_arrays(&sim->pa, dst);
     for (int k = 0; k < na; k++)
@@ -183,15 +186,14 @@ int particles_permute(sph_sim *sim, const size_t *perm)
     if (rc)
         return rc;
     double *scratch = sim->backup.rho; /* any n-double scratch array */
-    double **arr[MAX_ARRAYS];
-    int na = double_arrays(&sim->pa, arr, MAX_ARRAYS);
-    for (int k = 0; k < na; k++) {
-        double *a = *arr[k];
-        PARALLEL_FOR(sim, n)
-        for (size_t i = 0; i < n; i++)
-            scratch[i] = a[perm[i]];
-        parallel_copy(sim, &a, &scratch, 1, n);
-    }
+    for (size_t r = 0; r < N_ROWS; r++)
+        for (int k = 0; k < double_arrays[r].count; k++) {
+            double *a = *array_slot(&sim->pa, r, k);
+            PARALLEL_FOR(sim, n)
+            for (size_t i = 0; i < n; i++)
+                scratch[i] = a[perm[i]];
+            parallel_copy(sim, &a, &scratch, 1, n);
+        }
     int64_t *ids = sim->backup.id;
     for (size_t i = 0; i < n; i++)
         ids[i] = sim->pa.id[perm[i]];
@@ -312,11 +314,11 @@ SPH_API size_t sph_count(const sph_sim *sim)
 
 /* ---- thread accumulation copies ----------------------------------------- */
 
-int thread_buffers_reserve(sph_sim *sim, int nthreads)
+int thread_buffers_reserve(sph_sim *sim, int nthreads, int nfields)
 {
     if (nthreads > SPH_MAX_THREADS)
         return SPH_ERR_RANGE;
-    size_t len = SPH_PASS_MAX_FIELDS * (sim->n_owned > 0 ? sim->n_owned : 1);
+    size_t len = (size_t)nfields * (sim->n_owned > 0 ? sim->n_owned : 1);
     if (len > sim->thread_buf_len)
         thread_buffers_free(sim);
     for (int t = sim->thread_buf_count; t < nthreads - 1; t++) {

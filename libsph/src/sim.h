@@ -21,9 +21,6 @@
 #define SPH_ERRMSG_LEN 512
 #define SPH_MAX_THREADS 256
 #define SPH_MIN_PARTICLES_PER_THREAD 500
-/* most arrays one pass accumulates (gradient pass in 3D: drho, 9 S, 3 q,
- * 3 XSPH) */
-#define SPH_PASS_MAX_FIELDS 16
 
 enum density_mode { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION, DENSITY_NORMALIZED };
 enum heat_flux_mode { HEAT_SINGLE_STEP = 0, HEAT_TWO_STEP, HEAT_NONE };
@@ -64,8 +61,12 @@ typedef struct particle_arrays {
     double *m, *rho, *rhoH, *drho, *e, *de;
     double *T, *p, *pc, *cs;     /* derived: temperature, short and
                                     cohesive pressure, sound speed          */
-    double *S[9];                /* S/rho^2 with S = -p I + sigma          */
-    double *q[3];                /* two-step heat flux q/rho^2             */
+    double *gradv[9];            /* velocity gradient (grad u)^{kl}        */
+    double *sr2[9];              /* S/rho^2 with S = -p I + sigma (viscous) */
+    double *pr2;                 /* -p/rho^2, the stress of the inviscid
+                                    (isotropic) case                        */
+    double *q[3];                /* two-step heat flux, then q/rho^2       */
+    double *rho_sum;             /* summation density: sum m W (numerator) */
     double *wsum;                /* normalised summation denominator       */
     double *R;                   /* artificial stress eps |p|/rho^2 (p < 0) */
     double *nnb;                 /* short-range neighbour count            */
@@ -149,6 +150,9 @@ int sim_check_usable(const sph_sim *sim);
 
 /* ---- parameters (params.c) ---- */
 void params_set_defaults(sph_sim *sim);
+/* The longest interaction radius: kernel support x max(h, H), H only with
+ * a cohesive EOS (H resolved: after params_finalise). */
+double sim_interaction_radius(const sph_sim *sim);
 /* Resolve defaults that depend on others (H = 2h) and validate the set as a
  * whole before init. */
 int params_finalise(sph_sim *sim);
@@ -160,8 +164,8 @@ void particles_free(particle_arrays *pa);
  * particle that goes to k).  Uses backup arrays as scratch. */
 int particles_permute(sph_sim *sim, const size_t *perm);
 int backup_save(sph_sim *sim);
-/* Accumulation copies for nthreads - 1 extra threads. */
-int thread_buffers_reserve(sph_sim *sim, int nthreads);
+/* Accumulation copies of nfields arrays for nthreads - 1 extra threads. */
+int thread_buffers_reserve(sph_sim *sim, int nthreads, int nfields);
 void thread_buffers_free(sph_sim *sim);
 /* The thread count passes use (1 without OpenMP). */
 int sim_thread_count(const sph_sim *sim);
@@ -189,15 +193,12 @@ int sim_prepare(sph_sim *sim);
 
 /* ---- halos (halos.c) ---- */
 int halos_build(sph_sim *sim);       /* wrap owned into box, make images  */
-/* Copy owners' x (+ shift), v, m, rho, e, id into their halos. */
-void halos_refresh_positions(sph_sim *sim);
 /* Copy one per-particle array from owners into halos. */
 void halos_copy(sph_sim *sim, double *arr);
 
 /* ---- integration (integrate.c) ---- */
 int integrate_step(sph_sim *sim);
 double timestep_compute(const sph_sim *sim);
-int thermostat_apply(sph_sim *sim);
 /* Blow-up check of owned particles: non-finite x, v, rho, e, density at or
  * beyond the EOS limit, and (check_T) non-positive or non-finite T.
  * Returns SPH_ERR_UNSTABLE with a message naming step, particle id and

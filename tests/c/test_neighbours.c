@@ -54,6 +54,32 @@ static double min_image_r2(double *const *x, int dim, size_t a, size_t b, const 
     return r2;
 }
 
+/* Every unordered pair (i, j) with i in a cell and j in the same cell
+ * (after i) or in one of its forward neighbour cells, serially - the
+ * visiting order of the density pass - skipping halo-halo pairs. */
+static void visit_grid_pairs(const neighbour_grid *g, size_t n_owned, pair_count *c)
+{
+    for (size_t cell = 0; cell < g->ncells; cell++) {
+        const size_t b0 = g->cell_start[cell], b1 = g->cell_start[cell + 1];
+        for (size_t u = b0; u < b1; u++) {
+            const size_t i = g->order[u];
+            for (size_t w = u + 1; w < b1; w++) {
+                const size_t j = g->order[w];
+                if (i < n_owned || j < n_owned)
+                    count_pair(c, i, j);
+            }
+            for (int s = 0; s < g->cell_nnbr[cell]; s++) {
+                const size_t nc = g->cell_nbr[cell * SPH_HALF_STENCIL_MAX + (size_t)s];
+                for (size_t w = g->cell_start[nc]; w < g->cell_start[nc + 1]; w++) {
+                    const size_t j = g->order[w];
+                    if (i < n_owned || j < n_owned)
+                        count_pair(c, i, j);
+                }
+            }
+        }
+    }
+}
+
 static void run_case(int dim, size_t n, unsigned periodic, gsl_rng *rng)
 {
     sph_sim *sim;
@@ -91,7 +117,7 @@ static void run_case(int dim, size_t n, unsigned periodic, gsl_rng *rng)
         owner[i] = i < n ? i : sim->halo_src[i - n];
     pair_count c = {n, radius * radius, dim, sim->pa.x, owner,
                     calloc(n * n, sizeof(unsigned)), 0};
-    GRID_FOR_EACH_PAIR(&sim->grid, n, count_pair, &c);
+    visit_grid_pairs(&sim->grid, n, &c);
     size_t mismatches = 0, pairs = 0;
     for (size_t a = 0; a < n; a++)
         for (size_t b = 0; b < n; b++) {

@@ -1,0 +1,109 @@
+/*
+ * pass_ctx.h - what a pair term sees: the context of one rate evaluation
+ * (flags and constants resolved once from the parameters), the geometry of
+ * one pair, and the sums of a fixed particle i over a run of its pairs.
+ *
+ * Notation (docs/method.md): g = grad_a W_ab = W'(r) r_ab / r,
+ * u_ab = u_a - u_b.  Pair functions add to i's sums (si) and, when j is
+ * owned (p->aj), to j's arrays through c->o; per-particle functions write
+ * owned particles' arrays.  Every term is static inline (after SWIFT's
+ * hydro_iact.h): the pass engine (passes.c) calls them from its loops, in
+ * the order of the tables in terms.h, and the compiler inlines them there.
+ */
+#ifndef SPH_PASS_CTX_H
+#define SPH_PASS_CTX_H
+
+#include <stddef.h>
+#include "sim.h"
+
+/* The pair bodies must be inlined into the pair loops (docs/architecture.md,
+ * conventions); -O2 alone declines for bodies this size. */
+#if defined(__GNUC__)
+#define PAIR_INLINE static inline __attribute__((always_inline))
+#else
+#define PAIR_INLINE static inline
+#endif
+
+/* Where a pass accumulates its sums: the particle arrays themselves, or a
+ * thread's private copies (reduced in thread order afterwards, so a fixed
+ * thread count gives bit-for-bit the same result every run). */
+typedef struct pass_out {
+    double *rhoH, *nnb, *drho, *rho_sum, *wsum;
+    double *gradv[9], *q[3], *a[3], *de, *xs[3];
+} pass_out;
+
+typedef struct pass_ctx {
+    pass_out o;
+    int dim;
+    size_t no;                    /* owned particles: i < no gets rates */
+    const kernel_sampled *wh, *wH;
+    double r2h, r2H, r2max;
+    particle_arrays *pa;
+    int cohesive, summation, normalized, continuity, two_step, single_step;
+    /* eta = zeta = 0: the stress is -p I, one scalar -p/rho^2 per particle
+     * (the pressure term) instead of a tensor (the viscous stress term), and
+     * the velocity gradient is not needed */
+    int isotropic;
+    /* continuity density and no term needs the gradient pass (isotropic, no
+     * two-step heat flux): the continuity and XSPH sums, which need only x,
+     * u, m and the (known) rho, move into the density pass and the gradient
+     * pass is skipped - two pair passes, not three */
+    int fused_continuity;
+    double eta, zeta;
+    double kappa, heat_eps_h2;
+    double as_eps, as_n, as_inv_wdx;
+    double av_alpha, av_beta, h;
+    int av;
+    double ac_alpha;
+    double xsph;
+    double min_r2;
+    size_t min_i, min_j;
+    int nt;                       /* threads of this evaluation            */
+    pair_list *list;              /* this thread's near pairs (r < r_h)    */
+    pair_list *far;               /* its pairs with r_h <= r < r_H         */
+    int list_failed;              /* out of memory growing the list        */
+    int fields_overflow;          /* a term summed more arrays than its
+                                     T_MAX_FIELDS says (a bug in a term)    */
+} pass_ctx;
+
+/* The sums of a fixed particle i over a run of its pairs (i, j1), (i, j2),
+ * ... - the density pass visits them in a row and records them in a row
+ * for the list passes - kept in registers and added to i's arrays once per
+ * run, which halves the scattered read-modify-writes of a pass; only j's
+ * side is written per pair.  (Each pass reads only its own fields; the
+ * compiler drops the others.) */
+typedef struct i_sums {
+    double rhoH, nnb, drho, rho_sum, wsum, xs[3], gradv[9], q[3], a[3], de;
+} i_sums;
+
+/* One pair (i, j) with r < r_h, as the engine computed it once for every
+ * term: dx = x_i - x_j, w = W(r, h), dw = W'(r, h), f = dw / r, g = f dx,
+ * du = u_i - u_j. */
+typedef struct pair_geom {
+    size_t i, j;
+    int aj;                       /* j is owned: it gets the mirror term   */
+    double r2, r, dx[3], w, dw, f, g[3], du[3];
+} pair_geom;
+
+/* The force pass's per-pair accumulators, per unit partner mass: flux is
+ * the momentum flux (S_a/rho_a^2 + S_b/rho_b^2) . g and what acts like it;
+ * acc the acceleration; work the energy terms symmetric in a and b (de_b
+ * gets the same sign), heat the antisymmetric ones. */
+typedef struct force_sums {
+    double flux[3], acc[3], work, heat;
+} force_sums;
+
+/* The kinds of pair pass, for the field lists of the engine. */
+typedef enum pass_kind { PASS_DENSITY, PASS_GRADIENT, PASS_FORCE } pass_kind;
+
+/* Append field to a pass's list f (capacity cap, n used); a list that would
+ * overflow marks *n = cap + 1, which the engine reports. */
+static inline void pass_field_push(double **f[], int *n, int cap, double **field)
+{
+    if (*n < cap)
+        f[*n] = field;
+    if (*n <= cap)
+        (*n)++;
+}
+
+#endif

@@ -1,0 +1,637 @@
+/*
+ * passes.c - the pass engine (docs/method.md, sections 2-5 for the terms):
+ *
+ *   density pass:  scans the cells; every pair closer than the longest
+ *                  interaction radius is recorded (near: r < r_h; far:
+ *                  cohesion only) and gets the DENSITY_TERMS (and, when
+ *                  the gradient pass is skipped, the FUSED_TERMS)
+ *   gradient pass: walks the near list with the GRADIENT_TERMS
+ *   force pass:    walks the near list with the FLUX_TERMS, HEAT_TERMS and
+ *                  LONG_TERMS, the far list with the LONG_TERMS
+ *
+ * Every pair is visited once per pass and applied to both particles with
+ * opposite signs, so total momentum and energy are conserved to round-off.
+ * The engine computes a pair's geometry once and calls each term that is
+ * on, in its table's order (terms.h); what a term sums is its own.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "parallel.h"
+#include "physics/passes.h"
+#include "physics/terms.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* Threads for one rate evaluation: at least SPH_MIN_PARTICLES_PER_THREAD
+ * particles and a few cells per thread, since below that the fork and the
+ * barriers cost more than they gain (and on a loaded machine, much more). */
+static int pass_threads(sph_sim *sim)
+{
+    int nt = sim_thread_count(sim);
+    if ((size_t)nt * SPH_MIN_PARTICLES_PER_THREAD > sim->n_total)
+        nt = (int)(sim->n_total / SPH_MIN_PARTICLES_PER_THREAD);
+    if (nt > 1 && sim->grid.ncells < (size_t)(4 * nt))
+        nt = 1;
+    if (nt > SPH_MAX_THREADS)
+        nt = SPH_MAX_THREADS;
+    if (nt > 1 && thread_buffers_reserve(sim, nt, PASS_MAX_FIELDS) != SPH_OK)
+        nt = 1; /* out of memory for the copies: run serially */
+    return nt < 1 ? 1 : nt;
+}
+
+#define TERM_ON_ANY(T) || T##_on(c)
+
+static int pass_fields(pass_ctx *c, pass_kind kind, pass_out *o, double **f[]);
+
+void passes_ctx_init(pass_ctx *c, sph_sim *sim)
+{
+    memset(c, 0, sizeof *c);
+    c->dim = sim->dim;
+    c->no = sim->n_owned;
+    c->wh = &sim->wh;
+    c->wH = &sim->wH;
+    c->r2h = sim->wh.radius2;
+    c->cohesive = sim->eos->cohesive != NULL;
+    c->r2H = c->cohesive ? sim->wH.radius2 : 0.0;
+    c->r2max = fmax(c->r2h, c->r2H);
+    c->pa = &sim->pa;
+    particle_arrays *pa = &sim->pa;
+    c->o.rhoH = pa->rhoH;
+    c->o.nnb = pa->nnb;
+    c->o.drho = pa->drho;
+    c->o.rho_sum = pa->rho_sum;
+    c->o.wsum = pa->wsum;
+    for (int k = 0; k < 9; k++)
+        c->o.gradv[k] = pa->gradv[k];
+    for (int d = 0; d < 3; d++) {
+        c->o.q[d] = pa->q[d];
+        c->o.a[d] = pa->a[d];
+        c->o.xs[d] = pa->xs[d];
+    }
+    c->o.de = pa->de;
+    c->summation = sim->opt.density != DENSITY_CONTINUITY;
+    c->normalized = sim->opt.density == DENSITY_NORMALIZED;
+    c->continuity = sim->opt.density == DENSITY_CONTINUITY;
+    c->eta = sim->par.eta;
+    c->zeta = sim->par.zeta;
+    c->kappa = sim->par.kappa;
+    c->two_step = sim->opt.heat_flux == HEAT_TWO_STEP && c->kappa > 0;
+    c->single_step = sim->opt.heat_flux == HEAT_SINGLE_STEP && c->kappa > 0;
+    c->heat_eps_h2 = sim->par.heat_eps * sim->par.h * sim->par.h;
+    c->isotropic = sim->par.eta == 0.0 && sim->par.zeta == 0.0;
+    c->as_eps = sim->par.artificial_stress;
+    c->as_n = sim->par.artificial_stress_n;
+    c->as_inv_wdx = sim->as_wdx > 0 ? 1.0 / sim->as_wdx : 0.0;
+    c->av_alpha = sim->par.av_alpha;
+    c->av_beta = sim->par.av_beta;
+    c->av = c->av_alpha > 0 || c->av_beta > 0;
+    c->ac_alpha = sim->par.ac_alpha;
+    c->xsph = sim->par.xsph;
+    c->fused_continuity = c->continuity && !(0 GRADIENT_ONLY_TERMS(TERM_ON_ANY));
+    c->h = sim->par.h;
+    c->min_r2 = HUGE_VAL;
+    c->min_i = c->min_j = 0;
+    c->nt = pass_threads(sim);
+    c->list = &sim->pairs[0];
+    c->far = &sim->pairs_far[0];
+    /* every pass's field list fits (sets c->fields_overflow otherwise, which
+     * the driver reports before any pass runs) */
+    double **f[PASS_MAX_FIELDS];
+    for (int kind = PASS_DENSITY; kind <= PASS_FORCE; kind++)
+        pass_fields(c, (pass_kind)kind, &c->o, f);
+}
+
+/* ---- the pair bodies ------------------------------------------------------ */
+
+PAIR_INLINE double pair_r2(const pass_ctx *c, size_t i, size_t j, double dx[3], const int dim)
+{
+    double r2 = 0.0;
+    for (int d = 0; d < dim; d++) {
+        dx[d] = c->pa->x[d][i] - c->pa->x[d][j];
+        r2 += dx[d] * dx[d];
+    }
+    return r2;
+}
+
+/* The geometry every near-pair term reads, from dx and r = sqrt(r2). */
+PAIR_INLINE void near_geometry(const pass_ctx *c, pair_geom *p, const int dim)
+{
+    const particle_arrays *pa = c->pa;
+    kernel_sampled_eval(c->wh, p->r, &p->w, &p->dw);
+    p->f = p->dw / p->r;
+    for (int d = 0; d < dim; d++) {
+        p->g[d] = p->f * p->dx[d];
+        p->du[d] = pa->v[d][p->i] - pa->v[d][p->j];
+    }
+}
+
+PAIR_INLINE void pair_list_push(pass_ctx *c, pair_list *l, size_t i, size_t j)
+{
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 4096;
+        uint32_t *ij = realloc(l->ij, 2 * cap * sizeof *ij);
+        if (!ij) {
+            c->list_failed = 1;
+            return;
+        }
+        l->ij = ij;
+        l->cap = cap;
+    }
+    l->ij[2 * l->n] = (uint32_t)i;
+    l->ij[2 * l->n + 1] = (uint32_t)j;
+    l->n++;
+}
+
+#define CALL_DENSITY(T) \
+    if (T##_on(c)) T##_density(c, i, j, aj, r2, r, si);
+#define CALL_GRADIENT(T) \
+    if (T##_on(c)) T##_gradient(c, &p, si, dim);
+
+/* A pair closer than the longest interaction radius, at squared distance
+ * r2: record it and add its density-pass terms. */
+PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2, i_sums *si,
+                              const int dim)
+{
+    if (r2 < c->min_r2) {
+        c->min_r2 = r2;
+        c->min_i = i;
+        c->min_j = j;
+    }
+    pair_list_push(c, r2 < c->r2h ? c->list : c->far, i, j);
+    const int aj = j < c->no;
+    double r = sqrt(r2);
+    DENSITY_TERMS(CALL_DENSITY)
+    if (r2 < c->r2h) {
+        si->nnb += 1.0;
+        if (aj) c->o.nnb[j] += 1.0;
+        if (c->fused_continuity && r2 > 0.0) {
+            pair_geom p;
+            p.i = i;
+            p.j = j;
+            p.aj = aj;
+            p.r2 = pair_r2(c, i, j, p.dx, dim);
+            p.r = r;
+            near_geometry(c, &p, dim);
+            FUSED_TERMS(CALL_GRADIENT)
+        }
+    }
+}
+
+#define CALL_DENSITY_FLUSH(T) \
+    if (T##_on(c)) T##_density_flush(c, i, si);
+#define CALL_GRADIENT_FLUSH(T) \
+    if (T##_on(c)) T##_gradient_flush(c, i, si, dim);
+
+/* i's density-pass sums into its arrays (owned i only). */
+PAIR_INLINE void density_flush(pass_ctx *c, size_t i, const i_sums *si, const int dim)
+{
+    if (i >= c->no)
+        return;
+    c->o.nnb[i] += si->nnb;
+    DENSITY_TERMS(CALL_DENSITY_FLUSH)
+    if (c->fused_continuity) {
+        FUSED_TERMS(CALL_GRADIENT_FLUSH)
+    }
+}
+
+/* Pairs of the near list only (r < r_h). */
+PAIR_INLINE void gradient_pair(pass_ctx *c, size_t i, size_t j, i_sums *si, const int dim)
+{
+    pair_geom p;
+    p.r2 = pair_r2(c, i, j, p.dx, dim);
+    if (p.r2 == 0.0)
+        return;
+    p.i = i;
+    p.j = j;
+    p.aj = j < c->no;
+    p.r = sqrt(p.r2);
+    near_geometry(c, &p, dim);
+    GRADIENT_TERMS(CALL_GRADIENT)
+}
+
+PAIR_INLINE void gradient_flush(pass_ctx *c, size_t i, const i_sums *si, const int dim)
+{
+    if (i >= c->no)
+        return;
+    GRADIENT_TERMS(CALL_GRADIENT_FLUSH)
+}
+
+#define CALL_FORCE(T, ROLE) \
+    if (T##_on(c)) T##_##ROLE(c, &p, &fs, dim);
+#define CALL_FLUX(T) CALL_FORCE(T, flux)
+#define CALL_HEAT(T) CALL_FORCE(T, heat)
+#define CALL_LONG(T) CALL_FORCE(T, long)
+
+/* near: the pair is from the near list (r < r_h), else from the far list
+ * (r_h <= r < r_H: the long terms only); a compile-time constant. */
+PAIR_INLINE void force_pair(pass_ctx *c, size_t i, size_t j, i_sums *si, const int dim,
+                            const int near)
+{
+    pair_geom p;
+    p.r2 = pair_r2(c, i, j, p.dx, dim);
+    if (p.r2 == 0.0)
+        return;
+    particle_arrays *pa = c->pa;
+    p.i = i;
+    p.j = j;
+    p.aj = j < c->no;
+    p.r = sqrt(p.r2);
+    const double mi = pa->m[i], mj = pa->m[j];
+    force_sums fs = {{0, 0, 0}, {0, 0, 0}, 0.0, 0.0};
+    if (near) {
+        near_geometry(c, &p, dim);
+        FLUX_TERMS(CALL_FLUX)
+        double tu = 0.0;
+        for (int k = 0; k < dim; k++) {
+            fs.acc[k] += fs.flux[k];
+            tu += p.du[k] * fs.flux[k];
+        }
+        fs.work -= 0.5 * tu;
+        HEAT_TERMS(CALL_HEAT)
+    } else {
+        for (int d = 0; d < dim; d++)
+            p.du[d] = pa->v[d][i] - pa->v[d][j];
+    }
+    LONG_TERMS(CALL_LONG)
+    /* a gets +m_b acc, b gets -m_a acc (grad_b W_ba = -g); the energy term is
+     * symmetric in a and b */
+    for (int d = 0; d < dim; d++)
+        si->a[d] += mj * fs.acc[d];
+    si->de += mj * (fs.work + fs.heat);
+    if (p.aj) {
+        for (int d = 0; d < dim; d++)
+            c->o.a[d][j] -= mi * fs.acc[d];
+        c->o.de[j] += mi * (fs.work - fs.heat);
+    }
+}
+
+PAIR_INLINE void force_flush(pass_ctx *c, size_t i, const i_sums *si, const int dim)
+{
+    if (i >= c->no)
+        return;
+    for (int d = 0; d < dim; d++)
+        c->o.a[d][i] += si->a[d];
+    c->o.de[i] += si->de;
+}
+
+/* ---- the arrays a pass sums ------------------------------------------------ */
+
+#define PUSH_FIELDS(T) \
+    if (T##_on(c)) T##_fields(c, o, f, &n, PASS_MAX_FIELDS);
+
+/* The output arrays a pass of this kind writes (pointers into o); more
+ * than PASS_MAX_FIELDS sets c->fields_overflow. */
+static int pass_fields(pass_ctx *c, pass_kind kind, pass_out *o, double **f[])
+{
+    int n = 0;
+    if (kind == PASS_DENSITY) {
+        pass_field_push(f, &n, PASS_MAX_FIELDS, &o->nnb);
+        DENSITY_TERMS(PUSH_FIELDS)
+        if (c->fused_continuity) {
+            FUSED_TERMS(PUSH_FIELDS)
+        }
+    } else if (kind == PASS_GRADIENT) {
+        GRADIENT_TERMS(PUSH_FIELDS)
+    } else {
+        for (int d = 0; d < c->dim; d++)
+            pass_field_push(f, &n, PASS_MAX_FIELDS, &o->a[d]);
+        pass_field_push(f, &n, PASS_MAX_FIELDS, &o->de);
+    }
+    if (n > PASS_MAX_FIELDS) {
+        c->fields_overflow = 1;
+        return 0;
+    }
+    return n;
+}
+
+/* ---- pass execution: serial or OpenMP threads ------------------------------ */
+
+/* The pair bodies with the dimension as a compile-time constant: the loops
+ * over components unroll. */
+#define gradient_pair_1(c, i, j, si) gradient_pair(c, i, j, si, 1)
+#define gradient_pair_2(c, i, j, si) gradient_pair(c, i, j, si, 2)
+#define gradient_pair_3(c, i, j, si) gradient_pair(c, i, j, si, 3)
+#define force_pair_1(c, i, j, si) force_pair(c, i, j, si, 1, 1)
+#define force_pair_2(c, i, j, si) force_pair(c, i, j, si, 2, 1)
+#define force_pair_3(c, i, j, si) force_pair(c, i, j, si, 3, 1)
+#define force_far_pair_1(c, i, j, si) force_pair(c, i, j, si, 1, 0)
+#define force_far_pair_2(c, i, j, si) force_pair(c, i, j, si, 2, 0)
+#define force_far_pair_3(c, i, j, si) force_pair(c, i, j, si, 3, 0)
+
+/* The density pass over cells c0 .. c1 - 1: for each particle, the
+ * candidates of its own cell (after it) and of the forward neighbour cells
+ * are scanned in chunks of contiguous sorted positions; the scan keeps the
+ * slots closer than r_max without a branch (most candidates are beyond
+ * r_max, and a data-dependent branch there mispredicts), then density_pair
+ * runs on the kept ones in the same order. */
+#define SCAN_CHUNK 64
+
+PAIR_INLINE size_t scan_candidates(const neighbour_grid *g, const double xi[3], size_t w0,
+                                   size_t w1, double r2max, uint32_t *slot, double *r2,
+                                   const int dim)
+{
+    size_t n = 0;
+    for (size_t w = w0; w < w1; w++) {
+        double s = 0.0;
+        for (int d = 0; d < dim; d++) {
+            double dx = xi[d] - g->sx[d][w];
+            s += dx * dx;
+        }
+        slot[n] = (uint32_t)w;
+        r2[n] = s;
+        n += s < r2max;
+    }
+    return n;
+}
+
+PAIR_INLINE void density_range(const neighbour_grid *g, pass_ctx *c, size_t i,
+                               const double xi[3], size_t w0, size_t w1, i_sums *si,
+                               const int dim)
+{
+    uint32_t slot[SCAN_CHUNK];
+    double r2[SCAN_CHUNK];
+    for (size_t a = w0; a < w1; a += SCAN_CHUNK) {
+        size_t b = a + SCAN_CHUNK < w1 ? a + SCAN_CHUNK : w1;
+        size_t n = scan_candidates(g, xi, a, b, c->r2max, slot, r2, dim);
+        for (size_t k = 0; k < n; k++) {
+            size_t j = g->order[slot[k]];
+            if (i < c->no || j < c->no) /* halo-halo pairs serve no owned particle */
+                density_pair(c, i, j, r2[k], si, dim);
+        }
+    }
+}
+
+PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *shared, size_t c0,
+                               size_t c1, const int dim)
+{
+    /* A private copy whose address never escapes (every use is inlined):
+     * the compiler may keep its fields in registers, where a store through
+     * a double * could otherwise alias c->min_r2 or any other double of
+     * the context and force reloads in the inner loops. */
+    pass_ctx local = *shared, *c = &local;
+    /* The same for the two lists this thread pushes to: the lists of all
+     * threads lie side by side in sph_sim, and pushing through them there
+     * would bounce their cache lines between the cores on every pair
+     * (false sharing: it made the density pass as slow on 2 threads as on
+     * 1). */
+    pair_list near = *shared->list, far = *shared->far;
+    local.list = &near;
+    local.far = &far;
+    for (size_t cell = c0; cell < c1; cell++) {
+        const size_t b0 = g->cell_start[cell], b1 = g->cell_start[cell + 1];
+        const size_t *nbr = g->cell_nbr + cell * SPH_HALF_STENCIL_MAX;
+        for (size_t u = b0; u < b1; u++) {
+            const size_t i = g->order[u];
+            double xi[3];
+            for (int d = 0; d < dim; d++)
+                xi[d] = g->sx[d][u];
+            i_sums si = {0};
+            density_range(g, c, i, xi, u + 1, b1, &si, dim);
+            for (int s = 0; s < g->cell_nnbr[cell]; s++)
+                density_range(g, c, i, xi, g->cell_start[nbr[s]], g->cell_start[nbr[s] + 1],
+                              &si, dim);
+            density_flush(c, i, &si, dim);
+        }
+    }
+    shared->min_r2 = local.min_r2;      /* what the pass changes besides arrays */
+    shared->min_i = local.min_i;
+    shared->min_j = local.min_j;
+    shared->list_failed = local.list_failed;
+    *shared->list = near;
+    *shared->far = far;
+}
+
+#define DEFINE_DENSITY_PASS(NAME, DIM)                                           \
+    static void NAME(const neighbour_grid *g, pass_ctx *c, size_t c0, size_t c1) \
+    {                                                                            \
+        density_cells(g, c, c0, c1, DIM);                                        \
+    }
+DEFINE_DENSITY_PASS(density_cells_1, 1)
+DEFINE_DENSITY_PASS(density_cells_2, 2)
+DEFINE_DENSITY_PASS(density_cells_3, 3)
+
+/* A list pass: runs of pairs sharing i (the density pass records each
+ * particle's pairs in a row), i's sums flushed once per run.  (A private
+ * context copy, as in density_cells: these passes change nothing in it but
+ * arrays it points to.) */
+#define DEFINE_LIST_PASS(NAME, PAIR, FLUSH, DIM)                                 \
+    static void NAME(pass_ctx *shared, const pair_list *l)                       \
+    {                                                                            \
+        pass_ctx local = *shared, *c = &local;                                   \
+        const uint32_t *ij = l->ij;                                              \
+        const size_t n = l->n;                                                   \
+        size_t k = 0;                                                            \
+        while (k < n) {                                                          \
+            const size_t i = ij[2 * k];                                          \
+            i_sums si = {0};                                                     \
+            do {                                                                 \
+                PAIR(c, i, ij[2 * k + 1], &si);                                  \
+                k++;                                                             \
+            } while (k < n && ij[2 * k] == i);                                   \
+            FLUSH(c, i, &si, DIM);                                               \
+        }                                                                        \
+    }
+DEFINE_LIST_PASS(gradient_list_1, gradient_pair_1, gradient_flush, 1)
+DEFINE_LIST_PASS(gradient_list_2, gradient_pair_2, gradient_flush, 2)
+DEFINE_LIST_PASS(gradient_list_3, gradient_pair_3, gradient_flush, 3)
+DEFINE_LIST_PASS(force_list_1, force_pair_1, force_flush, 1)
+DEFINE_LIST_PASS(force_list_2, force_pair_2, force_flush, 2)
+DEFINE_LIST_PASS(force_list_3, force_pair_3, force_flush, 3)
+DEFINE_LIST_PASS(force_far_list_1, force_far_pair_1, force_flush, 1)
+DEFINE_LIST_PASS(force_far_list_2, force_far_pair_2, force_flush, 2)
+DEFINE_LIST_PASS(force_far_list_3, force_far_pair_3, force_flush, 3)
+
+typedef void (*list_pass)(pass_ctx *, const pair_list *);
+typedef void (*cell_range_pass)(const neighbour_grid *, pass_ctx *, size_t, size_t);
+static const cell_range_pass density_passes[3] = {density_cells_1, density_cells_2,
+                                                  density_cells_3};
+static const list_pass gradient_passes[3] = {gradient_list_1, gradient_list_2, gradient_list_3};
+static const list_pass force_passes[3] = {force_list_1, force_list_2, force_list_3};
+static const list_pass force_far_passes[3] = {force_far_list_1, force_far_list_2,
+                                              force_far_list_3};
+
+/* The density pass walks cells c0..c1 and records the interacting pairs;
+ * the later passes walk that record (the same pairs in the same order). */
+static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, size_t c0,
+                        size_t c1)
+{
+    const int d = c->dim - 1;
+    if (kind == PASS_DENSITY) {
+        c->list->n = 0;
+        c->far->n = 0;
+        density_passes[d](g, c, c0, c1);
+    } else if (kind == PASS_GRADIENT) {
+        gradient_passes[d](c, c->list);          /* the far pairs have no gradient */
+    } else {
+        force_passes[d](c, c->list);
+        force_far_passes[d](c, c->far);
+    }
+}
+
+static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
+{
+    const neighbour_grid *g = &sim->grid;
+    const int nt = c->nt;
+    if (nt <= 1) {
+        c->list = &sim->pairs[0];
+        c->far = &sim->pairs_far[0];
+        serial_pass(g, c, kind, 0, g->ncells);
+        return;
+    }
+#ifdef _OPENMP
+    double **fields[PASS_MAX_FIELDS];
+    int nf = pass_fields(c, kind, &c->o, fields);
+    if (c->fields_overflow)
+        return;
+    const size_t no = sim->n_owned;
+    double min_r2[SPH_MAX_THREADS];
+    size_t min_i[SPH_MAX_THREADS], min_j[SPH_MAX_THREADS];
+#pragma omp parallel num_threads(nt)
+    {
+        int t = omp_get_thread_num();
+        pass_ctx lc = *c;
+        lc.list = &sim->pairs[t];
+        lc.far = &sim->pairs_far[t];
+        if (t > 0) {
+            double **mine[PASS_MAX_FIELDS];
+            pass_fields(&lc, kind, &lc.o, mine);
+            for (int k = 0; k < nf; k++) {
+                *mine[k] = sim->thread_buf[t - 1] + (size_t)k * no;
+                memset(*mine[k], 0, no * sizeof(double));
+            }
+        }
+        /* contiguous blocks of cells per thread: a fixed partition */
+        size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
+        size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
+        if (kind == PASS_DENSITY)
+            lc.list->n = lc.far->n = 0;
+        if (c0 < c1)
+            serial_pass(g, &lc, kind, c0, c1);
+        min_r2[t] = lc.min_r2;
+        min_i[t] = lc.min_i;
+        min_j[t] = lc.min_j;
+        if (lc.list_failed) {
+#pragma omp atomic write
+            c->list_failed = 1;
+        }
+#pragma omp barrier
+        /* reduce in thread order, in parallel over particles */
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < no; i++)
+            for (int tt = 1; tt < nt; tt++)
+                for (int k = 0; k < nf; k++)
+                    (*fields[k])[i] += sim->thread_buf[tt - 1][(size_t)k * no + i];
+    }
+    for (int t = 0; t < nt; t++)
+        if (min_r2[t] < c->min_r2) {
+            c->min_r2 = min_r2[t];
+            c->min_i = min_i[t];
+            c->min_j = min_j[t];
+        }
+#endif
+}
+
+/* ---- the passes and the per-particle steps between them ------------------- */
+
+#define PUSH_OFF_ZERO(T) \
+    if (!T##_on(c)) T##_off_zero(c, pa, zero, &nz);
+#define CALL_DENSITY_INIT(T) \
+    if (T##_on(c)) T##_density_init(c, pa, i, w0h, w0H);
+#define CALL_RESULT(T) \
+    if (T##_on(c)) T##_result(c, pa, i);
+
+void passes_density(sph_sim *sim, pass_ctx *c, int force_summation)
+{
+    particle_arrays *pa = &sim->pa;
+    size_t no = sim->n_owned;
+    int saved_sum = c->summation, saved_norm = c->normalized, saved_fused = c->fused_continuity;
+    if (force_summation) {
+        c->summation = 1;
+        c->normalized = 0;
+        c->fused_continuity = 0;
+    }
+    double *zero[OFF_ZERO_MAX_ARRAYS + FUSED_TERMS(SPH_PLUS_FIELDS)];
+    int nz = 0;
+    OFF_ZERO_TERMS(PUSH_OFF_ZERO)
+    if (c->fused_continuity) {
+        /* the fused terms' sums start at zero (no self term) */
+        double **f[PASS_MAX_FIELDS];
+        int n = 0;
+        pass_out *o = &c->o;
+        FUSED_TERMS(PUSH_FIELDS)
+        for (int k = 0; k < n; k++)
+            zero[nz++] = *f[k];
+    }
+    parallel_zero(sim, zero, nz, no);
+    double w0h = kernel_sampled_w(&sim->wh, 0.0), w0H = kernel_sampled_w(&sim->wH, 0.0);
+    PARALLEL_FOR(sim, no)
+    for (size_t i = 0; i < no; i++) {
+        pa->nnb[i] = 0.0;
+        DENSITY_TERMS(CALL_DENSITY_INIT)
+    }
+    run_pass(sim, c, PASS_DENSITY);
+    PARALLEL_FOR(sim, no)
+    for (size_t i = 0; i < no; i++) {
+        DENSITY_RESULT_TERMS(CALL_RESULT)
+    }
+    sim->min_pair_distance = sqrt(c->min_r2);
+    if (isfinite(c->min_r2)) {
+        sim->min_pair_id[0] = pa->id[c->min_i];
+        sim->min_pair_id[1] = pa->id[c->min_j];
+    }
+    c->summation = saved_sum;
+    c->normalized = saved_norm;
+    c->fused_continuity = saved_fused;
+}
+
+void passes_gradient(sph_sim *sim, pass_ctx *c)
+{
+    if (c->fused_continuity)
+        return;
+    double **f[PASS_MAX_FIELDS], *zero[PASS_MAX_FIELDS];
+    int nf = pass_fields(c, PASS_GRADIENT, &c->o, f);
+    for (int k = 0; k < nf; k++)
+        zero[k] = *f[k];
+    parallel_zero(sim, zero, nf, sim->n_owned);
+    run_pass(sim, c, PASS_GRADIENT);
+}
+
+#define CALL_FINISH(T) \
+    if (T##_on(c)) T##_finish(c, pa, i, inv_r2, dim);
+
+void passes_finish(sph_sim *sim, const pass_ctx *c)
+{
+    particle_arrays *pa = &sim->pa;
+    const int dim = sim->dim;
+    const size_t no = sim->n_owned;
+    PARALLEL_FOR(sim, no)
+    for (size_t i = 0; i < no; i++) {
+        double inv_r2 = 1.0 / (pa->rho[i] * pa->rho[i]);
+        FINISH_TERMS(CALL_FINISH)
+    }
+}
+
+#define PUSH_HALO(T) \
+    if (T##_on(c)) T##_halo(c, pa, h, &n);
+
+void passes_copy_partner_data(sph_sim *sim, const pass_ctx *c)
+{
+    particle_arrays *pa = &sim->pa;
+    double *h[HALO_MAX_ARRAYS];
+    int n = 0;
+    HALO_TERMS(PUSH_HALO)
+    for (int k = 0; k < n; k++)
+        halos_copy(sim, h[k]);
+}
+
+void passes_force(sph_sim *sim, pass_ctx *c)
+{
+    double **f[PASS_MAX_FIELDS], *zero[PASS_MAX_FIELDS];
+    int nf = pass_fields(c, PASS_FORCE, &c->o, f);
+    for (int k = 0; k < nf; k++)
+        zero[k] = *f[k];
+    parallel_zero(sim, zero, nf, sim->n_owned);
+    run_pass(sim, c, PASS_FORCE);
+}

@@ -1,0 +1,92 @@
+/*
+ * cohesion.h - the cohesive (long-range) pressure with the second smoothing
+ * length H (Nugent & Posch; docs/method.md, section 3): its density
+ * rhoH = sum m W(r, H) in the density pass, the factor p_coh/rhoH^2 per
+ * particle, and the force -(pcr_a + pcr_b) grad W_H with its work in the
+ * force pass, over the near pairs and the far ones (r_h <= r < r_H).
+ */
+#ifndef SPH_TERM_COHESION_H
+#define SPH_TERM_COHESION_H
+
+#include <math.h>
+#include "physics/pass_ctx.h"
+
+#define cohesion_MAX_FIELDS 1
+#define cohesion_HALO_ARRAYS 1
+#define cohesion_OFF_ZERO_ARRAYS 1
+
+static inline int cohesion_on(const pass_ctx *c) { return c->cohesive; }
+
+/* The self term m W(0, H), before the pairs. */
+static inline void cohesion_density_init(const pass_ctx *c, particle_arrays *pa, size_t i,
+                                         double w0h, double w0H)
+{
+    (void)c, (void)w0h;
+    pa->rhoH[i] = pa->m[i] * w0H;
+}
+
+/* rhoH is a field (density_long): 0 without cohesion. */
+static inline void cohesion_off_zero(const pass_ctx *c, particle_arrays *pa, double *r[], int *n)
+{
+    (void)c;
+    r[(*n)++] = pa->rhoH;
+}
+
+PAIR_INLINE void cohesion_density(pass_ctx *c, size_t i, size_t j, int aj, double r2, double r,
+                               i_sums *si)
+{
+    if (!(r2 < c->r2H))
+        return;
+    const particle_arrays *pa = c->pa;
+    double w = kernel_sampled_w(c->wH, r);
+    si->rhoH += pa->m[j] * w;
+    if (aj) c->o.rhoH[j] += pa->m[i] * w;
+}
+
+PAIR_INLINE void cohesion_density_flush(pass_ctx *c, size_t i, const i_sums *si)
+{
+    c->o.rhoH[i] += si->rhoH;
+}
+
+static inline void cohesion_fields(const pass_ctx *c, pass_out *o, double **f[], int *n,
+                                   int cap)
+{
+    (void)c;
+    pass_field_push(f, n, cap, &o->rhoH);
+}
+
+/* p_coh / rhoH^2: the divisions once per particle, not per pair. */
+static inline void cohesion_finish(const pass_ctx *c, particle_arrays *pa, size_t i,
+                                   double inv_r2, const int dim)
+{
+    (void)c, (void)inv_r2, (void)dim;
+    pa->pcr[i] = pa->pc[i] / (pa->rhoH[i] * pa->rhoH[i]);
+}
+
+static inline void cohesion_halo(const pass_ctx *c, particle_arrays *pa, double *h[], int *n)
+{
+    (void)c;
+    h[(*n)++] = pa->pcr;
+}
+
+/* Any pair of either list; only dx, r2, r and du of p are set for a far
+ * pair. */
+PAIR_INLINE void cohesion_long(pass_ctx *c, const pair_geom *p, force_sums *fs, const int dim)
+{
+    if (!(p->r2 < c->r2H))
+        return;
+    const particle_arrays *pa = c->pa;
+    double w, dw;
+    kernel_sampled_eval(c->wH, p->r, &w, &dw);
+    double f = dw / p->r;
+    double C = pa->pcr[p->i] + pa->pcr[p->j];
+    double ug = 0.0;
+    for (int d = 0; d < dim; d++) {
+        double gH = f * p->dx[d];
+        fs->acc[d] -= C * gH;
+        ug += p->du[d] * gH;
+    }
+    fs->work += 0.5 * C * ug;
+}
+
+#endif
