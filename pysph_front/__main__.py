@@ -1,6 +1,6 @@
 """python -m pysph_front: the sph command."""
 import sys
 
-from .cli import main
+from .cli.main import main
 
 sys.exit(main())

@@ -11,7 +11,8 @@
 fs = import('fs')
 
 # Every .py file of the package, found at configure time (adding a module is
-# adding a file and `meson setup --reconfigure`).
+# adding a file and `meson setup --reconfigure`): here the top-level ones
+# (__init__, __main__), in each subpackage's meson.build its own.
 py_glob = 'import pathlib, sys; print("\\n".join(sorted(p.name for p in pathlib.Path(sys.argv[1]).glob("*.py") if p.name != "_build_cffi.py")))'
 py_sources = files(run_command(python, '-c', py_glob, meson.current_source_dir(),
   check: true).stdout().strip().split('\n'))
@@ -40,6 +41,9 @@ foreach f : py_sources
   pysph_build_tree += fs.copyfile(f)
 endforeach
 
-subdir('cases')
-subdir('validation')
-subdir('plots')
+# The subpackages, in layer order (pysph_front/__init__.py); each installs
+# its .py files (and cases/ the packaged case files).
+subpackages = ['core', 'cases', 'analysis', 'plots', 'run', 'validation', 'cli']
+foreach sub : subpackages
+  subdir(sub)
+endforeach

@@ -140,18 +140,17 @@ def drop_builder(sph, dim, n_target):
 
 def case_builder(sph, name):
     """A case file of cases/, as `sph run` builds it."""
-    from pysph_front import case_build
-    with case_build.load_case(name) as probe:
+    with sph.load_case(name) as probe:
         n = probe.n
 
     def build(threads):
-        return case_build.load_case(name, threads=threads)
+        return sph.load_case(name, threads=threads)
     return n, build
 
 
 def cohesive(eos):
     """Whether EOS table `eos` has a cohesive (long-range, H) part."""
-    from pysph_front._native import ffi, lib
+    from pysph_front.core._native import ffi, lib
     return lib.sph_eos_find(eos.encode()).cohesive != ffi.NULL
 
 

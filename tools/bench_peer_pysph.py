@@ -371,7 +371,6 @@ def import_front(build=None):
         except ImportError:
             sys.path.insert(0, str(ROOT / "build"))
     import pysph_front
-    import pysph_front.case_build  # noqa: F401
     return pysph_front
 
 
@@ -396,7 +395,7 @@ def libsph_overrides(nx=CASE_NX, sets=()):
 def libsph_sample(sph, threads, steps, over, warmup=2):
     """(seconds per step, facts): a fresh Simulation of the case, init,
     `warmup` steps, then sim.step(steps) timed."""
-    sim = sph.case_build.load_case(CASE, threads=threads, **over)
+    sim = sph.load_case(CASE, threads=threads, **over)
     try:
         sim.init()
         sim.step(warmup)

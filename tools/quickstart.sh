@@ -23,9 +23,9 @@ for a in "$@"; do
     case $a in --force|--restart|--restart-in-place) asked=1 ;; esac
     prev=$a
 done
-held=no      # whether $out holds a run (pysph_front.run_folder decides, as sph run does)
+held=no      # whether $out holds a run (pysph_front.run.run_folder decides, as sph run does)
 [ -n "$asked" ] || held=$(.venv/bin/python -P -c 'import sys
-from pysph_front.run_folder import run_files
+from pysph_front.run.run_folder import run_files
 print("yes" if run_files(sys.argv[1]) else "no")' "$out")
 if [ "$held" = yes ]; then
     echo "== $out already holds a run (kept): bash tools/quickstart.sh --force runs it again,"

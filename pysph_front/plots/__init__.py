@@ -1,4 +1,11 @@
-"""The plots of a run, by plot set: each case names its set in [output]
+"""pysph_front.plots: the plots of a run, by plot set.
+
+Layer 4 of 7 (core < cases < analysis < plots < run < validation < cli):
+it draws from a simulation, its history and summary, imports core, cases
+(a run's set-up, from its case file when the folder does not record it)
+and analysis (the exact answers), and runs nothing.
+
+Each case names its set in [output]
 ``plots`` (true: the default set "drop"; false: none), and each set draws
 the analytic answer over the measurement wherever one exists.
 
@@ -19,7 +26,7 @@ import dataclasses
 import importlib
 import pathlib
 
-from ..case_schema import PLOT_SETS
+from ..cases.schema import PLOT_SETS
 from ._style import figure as _figure  # noqa: F401  (the report's figures use it)
 from .drop import particles_png, profile_png  # noqa: F401  (scripts of before plot sets)
 from .history import figure_history, history_png  # noqa: F401

@@ -8,7 +8,7 @@ records it in summary.json ("setup"); failing both (an older folder) the
 case file named in summary.json is read, and trusted only when it builds
 as many particles as the snapshot holds.
 """
-from ..errors import SphError
+from ..core.errors import SphError
 
 
 class Setup:
@@ -28,8 +28,9 @@ class Setup:
 def from_case_file(name, sim):
     """The Setup of case file ``name`` if it describes ``sim`` (same
     dimension and particle count), else None."""
-    from ..case import list_cases, read_case
-    from ..case_build import lib_keys, particles
+    from ..cases.case import list_cases, read_case
+    from ..cases.particles import particles
+    from ..core.keys import lib_keys
     if name not in list_cases():
         return None
     try:

@@ -9,7 +9,7 @@ Units are libsph's reduced units (the case's a, b, k, m; field_info's
 import numpy as np
 
 from .. import analysis
-from ..tables import field_info
+from ..core.tables import field_info
 
 #: the quantity each field is named by on an axis or a colour bar
 QUANTITY = {

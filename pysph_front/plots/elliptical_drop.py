@@ -9,7 +9,7 @@ for a case strain rate A0 the axis is a(t A0 / 100).
 """
 import numpy as np
 
-from ..validation.elliptical_drop import exact_axes
+from ..analysis.elliptical_drop import exact_axes
 from ._style import exact_style, figure, particle_map, spacing
 
 FILES = ("particles.png", "history.png")

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ..validation.heat_diffusion import exact_gaussian, exact_step
+from ..analysis.heat_diffusion import exact_gaussian, exact_step
 from ._style import exact_style, figure, label, particle_map, plain
 
 FILES = ("temperature.png", "history.png")

@@ -18,10 +18,10 @@ import shutil
 
 import numpy as np
 
-from ..errors import STATUS, SnapshotIOError
-from ..history import History
-from ..simulation import Simulation
-from ..snapshots import list_snapshots
+from ..core.errors import STATUS, SnapshotIOError
+from ..core.history import History
+from ..core.simulation import SimulationBase
+from ..core.snapshots import list_snapshots
 from . import RunView, set_module, set_name
 from ._setup import resolve
 from ._style import exact_style, figure, label, particle_map, plain, spacing
@@ -139,7 +139,7 @@ def write_movie(folder, plot_set=None, fps=None, progress=True):
             summary = json.loads((folder / "summary.json").read_text())
         except ValueError:
             summary = {}
-    with Simulation.read(snaps[0]) as sim:
+    with SimulationBase.read(snaps[0]) as sim:
         setup = resolve(sim, summary)
     frames = _Frames(set_module(plot_set or set_name(setup)), setup, summary)
     fps = fps or frame_rate(len(snaps))
@@ -151,13 +151,13 @@ def write_movie(folder, plot_set=None, fps=None, progress=True):
     bar = tqdm(total=2 * len(snaps), desc="movie", unit="frame", disable=None if progress else True)
     try:
         for p in snaps:                    # pass 1: the ranges
-            with Simulation.read(p) as sim:
+            with SimulationBase.read(p) as sim:
                 frames.scan(sim)
             bar.update(1)
         fig = figure(7.0, 5.6)
         with writer.saving(fig, str(tmp), dpi=DPI):
             for p in snaps:                # pass 2: the frames
-                with Simulation.read(p) as sim:
+                with SimulationBase.read(p) as sim:
                     frames.draw(fig, sim)
                 writer.grab_frame()
                 bar.update(1)

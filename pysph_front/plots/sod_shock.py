@@ -1,6 +1,6 @@
 """The shock tube's plots (sod_shock, sod_shock3d): shock_tube.png, the
 density, velocity, pressure and specific internal energy of every particle
-against x, with the exact Riemann solution (pysph_front.riemann) drawn over
+against x, with the exact Riemann solution (pysph_front.analysis.riemann) drawn over
 them.
 
 The exact solution's states come from the case's set-up, so an override
@@ -11,7 +11,7 @@ discontinuity at the case's interface.
 """
 import numpy as np
 
-from .. import riemann
+from ..analysis import riemann
 from ._style import exact_style, figure, label, plain
 
 FILES = ("shock_tube.png", "history.png")

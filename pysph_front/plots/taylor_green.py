@@ -1,6 +1,6 @@
 """The Taylor-Green vortex's plots: decay.png, the kinetic energy against
 time on a log axis with the exact decay KE(0) exp(-16 pi^2 nu t / L^2)
-(validation.taylor_green.exact_rate: the kinetic energy of the array
+(analysis.taylor_green.exact_rate: the kinetic energy of the array
 decays at twice the velocity's rate nu |k|^2 = 8 pi^2 nu / L^2), and
 velocity.png, the particles coloured by speed with the binned velocity as
 arrows and the exact speed |u| = U e^(-8 pi^2 nu t / L^2)
@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ..validation.taylor_green import exact_rate
+from ..analysis.taylor_green import exact_rate
 from ..analysis import typical_spacing
 from ._style import colorbar, exact_style, figure, label, marker_area, plain
 

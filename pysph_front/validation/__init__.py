@@ -1,4 +1,9 @@
-"""The validation report: every case of the paper and every law it must obey.
+"""pysph_front.validation: the validation report: every case of the paper
+and every law it must obey.
+
+Layer 6 of 7 (core < cases < analysis < plots < run < validation < cli):
+each module runs simulations (run), measures them (analysis) and draws its
+figures (plots); only the report tool (cli.report) imports this package.
 
 Each module of this package is one validation (formation, kernels, laplace,
 oscillation, collision, ...) and defines
@@ -28,7 +33,7 @@ more in quick mode should shrink its drops or shorten its runs there and
 say so in its text.  The full mode has no fixed budget: each module states
 its resolutions and the report records the run time of every module (the
 "Run times" table of report/README.md).  ``discover()`` finds them all, so
-adding a validation is adding a module.  ``pysph_front.report`` runs them and
+adding a validation is adding a module.  ``pysph_front.cli.report`` runs them and
 writes report/README.md.
 """
 import dataclasses

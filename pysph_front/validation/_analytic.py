@@ -9,7 +9,7 @@ import types
 
 import numpy as np
 
-from ..case_build import load_case, particles
+from ..run.load import load_case
 from ._format import figure, g, pct  # noqa: F401  (re-exported to the modules)
 
 FIELDS = ("position", "velocity", "mass", "density", "pressure", "temperature")
@@ -51,12 +51,6 @@ def run(name, t_end=None, every=None, record=None, setup=None, **overrides):
             n=sim.n, dim=sim.dim, params=sim.params(), overrides=overrides)
     out.seconds = time.perf_counter() - t0
     return out
-
-
-def initial_positions(sim):
-    """The positions a case-built simulation started from (rebuilt from
-    its case: the simulation only holds the current ones)."""
-    return particles(sim.case, sim.dim)[0]
 
 
 def kinetic(sim):

@@ -13,9 +13,9 @@ import time
 import numpy as np
 
 from .. import analysis
-from .. import analysis_surface as asf
-from .. import velocity
-from ..case_build import load_case
+from ..analysis import surface as asf
+from ..cases import velocity
+from ..run.load import load_case
 from ._format import figure, g, pm  # noqa: F401  (re-exported to the modules)
 
 #: the bulk: particles within this fraction of the radius of the centre
@@ -112,7 +112,7 @@ def run_cached(sim, tag, t_form, cache=None):
     import hashlib
     import json
     import pathlib
-    from ..simulation import Simulation
+    from ..run.simulation import Simulation
     path = None
     try:
         if cache is not None:
@@ -137,8 +137,8 @@ def run_cached(sim, tag, t_form, cache=None):
 
 
 def _case_dim(case):
-    from ..case import read_case
-    return int(read_case(case)._raw.get("domain", {}).get("dim", 2))
+    from ..cases.case import read_case
+    return int(read_case(case).unchecked("domain", "dim", 2))
 
 
 def sample_static(sim, t_average, samples):

@@ -8,13 +8,13 @@ and relaxed on its own (scaling thermostat to the case temperature,
 tau = RELAX_TAU, for RELAX_T); two copies of it (the second turned by ANGLE
 so no two lattice rows meet nose to nose) are placed ``gap`` apart along x
 with their centres offset by b along y and given +-U/2
-(analysis_collision.collision_pair), then run with the case's physics and
+(analysis.collision.collision_pair), then run with the case's physics and
 no thermostat, so energy is conserved and the conservation rows are
 measured on the collision itself.  Every SAMPLE_DT the drops are counted
 (CASES.md: connected components, link 1.5 x the median nearest-neighbour
 distance, pysph_front.analysis; a drop has at least MIN_DROP particles,
 smaller pieces are fragments: evaporated particles).  The outcome
-(analysis_collision.classify) is coalescence when the merged drop stays
+(analysis.collision.classify) is coalescence when the merged drop stays
 one, separation when two or more drops leave it.  A separated run stops
 early once its drops have been farther apart than the cohesive support
 (kappa_s H) for HOLD time units: they no longer attract each other, so the
@@ -41,13 +41,15 @@ import time
 
 import numpy as np
 
-from .. import analysis, shapes
-from .. import analysis_collision as ac
-from ..case_build import load_case
-from ..errors import SphError
-from ..simulation import Simulation
-from ..tables import kernel_info
+from .. import analysis
+from ..analysis import collision as ac
+from ..run.load import load_case
+from ..core.errors import SphError
+from ..run.simulation import Simulation
+from ..core.tables import kernel_info
 from . import CLAIM, LAW, MEASURED, Result, Row, judged
+from ._collision_drops import (COLLISION_KEY, RELAX_TAU, RESULT_FILE, SIGMA_2D_COLLISION,  # noqa: F401
+                               case_spec, relaxing_simulation)
 
 TITLE = "Binary drop collisions: coalescence at low We, separation at high We"
 ORDER = 60
@@ -60,8 +62,7 @@ SIGMA_CASES = (1.96, 0.21)
 SIGMA_MEASURED = ("the Laplace validation at the collision settings (T = 0.3, "
                   "temperature_density = long)")
 #: relaxation of the single drop: scaling thermostat to the case T
-RELAX_T = 30.0
-RELAX_TAU = 1.0
+RELAX_T = 30.0      # (tau: _collision_drops.RELAX_TAU)
 #: the second drop is turned by this angle (radians)
 ANGLE = 0.3
 #: drop count every SAMPLE_DT; a drop has at least MIN_DROP particles
@@ -84,16 +85,11 @@ def surface_tension(mode=None, out_dir=None):
     full report's value laplace.SIGMA_2D_COLLISION; else CASES.md's (other
     settings: see measured_at_settings).  Never starts a Laplace measurement
     itself."""
-    try:
-        from . import laplace
-    except Exception:            # absent, or broken while it is being written
-        laplace = None
-    key = getattr(laplace, "COLLISION_KEY", "2_collision")
     if out_dir is not None and mode is not None:
-        name = getattr(laplace, "RESULT_FILE", "laplace_{mode}.json").format(mode=mode)
+        name = RESULT_FILE.format(mode=mode)
         f = pathlib.Path(out_dir).parent / "laplace" / name
         try:
-            entry = json.loads(f.read_text())[key]
+            entry = json.loads(f.read_text())[COLLISION_KEY]
             fit = entry["fit"]
             sig, err = float(fit["sigma"]), float(fit["sigma_err"])
             R = [p["R"] for p in entry.get("points", [])]
@@ -103,16 +99,11 @@ def surface_tension(mode=None, out_dir=None):
                 return sig, err, f"{SIGMA_MEASURED} ({f.name}{span}{chi2})"
         except (OSError, KeyError, TypeError, ValueError):
             pass
-    value = getattr(laplace, "SIGMA_2D_COLLISION", None) if laplace is not None else None
-    if value is not None:
-        try:
-            sig, err = (value if isinstance(value, (tuple, list)) else (value, float("nan")))[:2]
-            sig, err = float(sig), float(err)
-            if math.isfinite(sig) and sig > 0:
-                return sig, err, (f"{SIGMA_MEASURED} (the full report's value, "
-                                  "laplace.SIGMA_2D_COLLISION)")
-        except (TypeError, ValueError):
-            pass
+    if SIGMA_2D_COLLISION is not None:   # None until a full report measured it
+        sig, err = (float(x) for x in SIGMA_2D_COLLISION[:2])
+        if math.isfinite(sig) and sig > 0:
+            return sig, err, (f"{SIGMA_MEASURED} (the full report's value, "
+                              "laplace.SIGMA_2D_COLLISION)")
     return SIGMA_CASES[0], SIGMA_CASES[1], ("CASES.md (Laplace fit over R = 8-16, default "
                                             "temperature_density, T = 0.2)")
 
@@ -123,51 +114,6 @@ def measured_at_settings(source):
 
 
 # ---- set-up -------------------------------------------------------------------
-
-def case_spec(name, **overrides):
-    """What a collision case file says: dict with dim, kernel, eos, physics
-    (the libsph keys), the [particles] values, t_end, and the lattice start
-    (positions, labels) as the file builds it."""
-    with load_case(name, **overrides) as sim:
-        case = sim.case
-        keys = set(sim.param_keys()) | set(sim.option_keys())
-        physics = {k: v for values in case.tables.values() for k, v in values.items()
-                   if k in keys}
-        p = case.tables["particles"]
-        if p.get("shape") != "two_drops" or p.get("velocity") != "approaching":
-            raise ValueError(f"{name}: a collision case needs shape = 'two_drops' and "
-                             "velocity = 'approaching'")
-        if physics.get("thermostat", "none") != "none":
-            raise ValueError(f"{name}: the collision runs without thermostat")
-        n = sim.n
-        dx = p.get("dx", 1.0)
-        return {"name": case.name, "dim": sim.dim, "kernel": sim.kernel, "eos": sim.eos,
-                "physics": physics, "radius": p["radius"], "dx": dx,
-                "lattice": p.get("lattice"), "gap": p.get("gap", 2 * dx),
-                "offset": p.get("offset", 0.0), "speed": p["speed"],
-                "mass": p.get("mass", 1.0), "temperature": p["temperature"],
-                "t_end": case.get("run", "t_end"),
-                "lattice_pos": sim.field("position"),
-                "lattice_labels": np.repeat([0, 1], n // 2)}
-
-
-def relaxing_simulation(spec):
-    """The Simulation that relaxes one drop of the case: a lattice disc of
-    the case's radius, dx and lattice with the case's physics and a scaling
-    thermostat to the case temperature (tau = RELAX_TAU), initialised at
-    t = 0 (the caller runs and closes it).  The Laplace validation's drops
-    at the collision settings are made by it too."""
-    pos = shapes.ball(spec["dim"], spec["radius"], spec["dx"], spec["lattice"])
-    phys = {**spec["physics"], "thermostat": "scaling", "thermostat_T": spec["temperature"],
-            "thermostat_tau": RELAX_TAU, "thermostat_every": 1}
-    sim = Simulation(spec["dim"], kernel=spec["kernel"], eos=spec["eos"], **phys)
-    try:
-        sim.add_particles(pos, mass=spec["mass"], temperature=spec["temperature"])
-        sim.init()
-    except BaseException:
-        sim.close()
-        raise
-    return sim
 
 
 def relax_drop(spec):
@@ -189,7 +135,7 @@ def relax_drop(spec):
 def collide(spec, drop, speed=None, start="relaxed", t_end=None, label=None, sigma=None):
     """Run one collision; returns a dict with the set-up (U, B, We, Re, D,
     rho), the samples (t, drops, fragments, sizes, extents, energy,
-    momentum, T), the outcome (analysis_collision.classify), conservation
+    momentum, T), the outcome (analysis.collision.classify), conservation
     numbers, the positions at every sample (for figures) and the labels.
     start: "relaxed" (two copies of ``drop``) or "lattice" (the case's own
     lattice discs)."""

@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 
-from .. import analysis_fields as af
-from .. import shapes, velocity
-from ..errors import SphError
-from ..simulation import Simulation
+from ..analysis import fields as af
+from ..cases import shapes, velocity
+from ..core.errors import SphError
+from ..run.simulation import Simulation
 from . import LAW, Result, Row, judged
 from ._drop_runs import figure, g, run_case
 

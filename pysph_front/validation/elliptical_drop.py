@@ -25,13 +25,12 @@ XSPH (before the case matched PySPH's) it was -1.81%, -0.91%, -0.47%
 from libsph's run without XSPH, 35% above its constant; 14% above the
 finest run now), labelled so in the report.
 """
-import math
-
 import numpy as np
 
-from .. import tables
+from ..analysis.elliptical_drop import exact_axes, measure, semi_major  # noqa: F401
+from ..core import tables
 from . import LAW, REGRESSION, Result, Row, judged
-from ._analytic import figure, g, initial_positions, order, pct, run
+from ._analytic import figure, g, order, pct, run
 
 TITLE = "Elliptical drop (Monaghan 1994): semi-major axis against the ODE"
 ORDER = 60
@@ -43,37 +42,6 @@ STEPS_AT_0025 = 1250
 #: regression bound: |error of max y| <= TOL_PER_DX * dx (first order through the
 #: artificial viscosity; a band over libsph's own runs: see the docstring), not a law
 TOL_PER_DX = 0.5
-
-
-def exact_axes(t, steps=None):
-    """(a, A) at time t: the semi-minor axis and the strain rate, RK4."""
-    def f(y):
-        A, a = y
-        return np.array([A * A * (a**4 - 1) / (a**4 + 1), -a * A])
-    y = np.array([100.0, 1.0])
-    n = steps or max(200, int(math.ceil(t / 2e-6)))
-    dt = t / n
-    for _ in range(n):
-        k1 = f(y)
-        k2 = f(y + 0.5 * dt * k1)
-        k3 = f(y + 0.5 * dt * k2)
-        k4 = f(y + dt * k3)
-        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return y[1], y[0]
-
-
-def semi_major(pos, pos0):
-    """(max y, moment-based semi-major axis ratio) of the particles."""
-    y, y0 = pos[:, 1] - pos[:, 1].mean(), pos0[:, 1] - pos0[:, 1].mean()
-    return float(pos[:, 1].max()), float(math.sqrt(np.mean(y**2) / np.mean(y0**2)))
-
-
-def measure(pos, pos0, t):
-    a, _ = exact_axes(t)
-    b = 1.0 / a
-    ymax, ratio = semi_major(pos, pos0)
-    return {"t": t, "exact": b, "max_y": ymax, "err_max_y": ymax / b - 1,
-            "moment": ratio, "err_moment": ratio / b - 1}
 
 
 def overrides(dx, alpha=None):
@@ -96,15 +64,6 @@ def xsph_estimate(pos, vel, dx, h, kernel="gaussian", eps=0.5):
     w = tables.kernel_w(kernel, 2, r[near], h)
     dv = eps * np.sum((dx * dx) * (vel[near] - vel[i]) * w[:, None], axis=0)
     return float(dv[1] / vel[i, 1])
-
-
-def analytic_report(name, sim, history=None):
-    """For `sph run elliptical_drop`: the axis at the final time."""
-    M = measure(sim.field("position"), initial_positions(sim), sim.time)
-    return {"reference": "semi-major axis 1/a(t) of the ODE of Monaghan (1994)", **M,
-            "lines": [f"semi-major axis at t = {M['t']:.6g}: exact (ODE) {M['exact']:.5f}; "
-                      f"max y {M['max_y']:.5f} ({pct(M['err_max_y'])}); from <y^2> "
-                      f"{M['moment']:.5f} ({pct(M['err_moment'])})"]}
 
 
 def validate(mode, out_dir):

@@ -14,8 +14,8 @@ profiles across the surface (figure).
 import numpy as np
 
 from .. import analysis
-from .. import analysis_fields as af
-from ..tables import binodal
+from ..analysis import fields as af
+from ..core.tables import binodal
 from . import CLAIM, LAW, MEASURED, Result, Row, judged
 from ._drop_runs import PHYSICS_KEYS, drop_state, figure, g, params_line, pct, run_case
 
@@ -219,8 +219,8 @@ def validate(mode, out_dir):
             "the time below; the final state is measured.  Metrics as defined in CASES.md "
             "(bulk density inside R/2, R from the particles' share and from gyration, "
             "clustering against the median nearest-neighbour distance); roundness and the "
-            "mass-density profile from `pysph_front.analysis_fields`.", ""]
-    from ..case_build import load_case
+            "mass-density profile from `pysph_front.analysis.fields`.", ""]
+    from ..run.load import load_case
     for name, t_quick, t_full in CASES:
         t_end = t_quick if mode == "quick" else t_full
         if t_end is None:

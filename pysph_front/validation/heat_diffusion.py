@@ -31,10 +31,9 @@ Error model (measured with h = 1.2 dx, cubic spline, N = 50 ... 400 in 1D,
 The tolerances are 1.35 x these laws (not tuned: the laws are fits to the
 convergence runs the validation repeats; the figure shows them).
 """
-import math
-
 import numpy as np
 
+from ..analysis.heat_diffusion import CHI, S0, exact_gaussian, exact_step, measure  # noqa: F401
 from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, pct, run
 
@@ -42,9 +41,6 @@ TITLE = "Heat diffusion (1D step, 2D Gaussian): both heat-flux forms against the
 ORDER = 63
 
 FORMS = ("single_step", "two_step")
-CHI = 1e-3
-S0 = 0.08
-_erf = np.vectorize(math.erf, otypes=[float])
 
 #: max-error laws (a, b, p): Linf ~ a + b N^-p (fits to the convergence runs)
 LAWS = {("1d", "single_step"): (1.4e-3, 0.0, 1.0), ("1d", "two_step"): (5e-3, 1.6, 1.0),
@@ -70,47 +66,6 @@ def tolerance(kind, form, N):
     return TOL_FACTOR * law(kind, form, N)
 
 
-def exact_step(x, t, chi=CHI, L=1.0, T1=1.0, T2=2.0, interface=0.5):
-    """The periodic step [0, interface) at T1, [interface, L) at T2."""
-    s = 2.0 * math.sqrt(chi * t)
-    T = np.full(np.shape(x), T1, dtype=float)
-    for img in range(-2, 3):
-        a, b = interface + img * L, L + img * L
-        T += 0.5 * (T2 - T1) * (_erf((x - a) / s) - _erf((x - b) / s))
-    return T
-
-
-def exact_gaussian(pos, t, chi=CHI, s0=S0, L=1.0, centre=0.5, base=1.0, amp=1.0):
-    dim = pos.shape[1]
-    s2 = s0**2 + 2.0 * chi * t
-    T = np.full(len(pos), base)
-    shifts = np.array(np.meshgrid(*[[-1, 0, 1]] * dim, indexing="ij")).reshape(dim, -1).T
-    for sh in shifts:
-        r2 = np.sum((pos - centre + sh * L) ** 2, axis=1)
-        T += amp * (s0**2 / s2) ** (dim / 2) * np.exp(-r2 / (2 * s2))
-    return T
-
-
-def chi_fit(exact, T):
-    """chi_eff / chi minimising sum (T - exact(chi'))^2: scan, then a
-    parabola through the best three."""
-    f = np.linspace(0.9, 1.1, 81)
-    cost = np.array([np.sum((T - exact(CHI * x)) ** 2) for x in f])
-    i = int(np.clip(np.argmin(cost), 1, len(f) - 2))
-    y0, y1, y2 = cost[i - 1: i + 2]
-    den = y0 - 2 * y1 + y2
-    return float(f[i] + (0.5 * (y0 - y2) / den * (f[1] - f[0]) if den > 0 else 0.0))
-
-
-def measure(kind, pos, T, t):
-    if kind == "1d":
-        ex = lambda chi: exact_step(pos[:, 0], t, chi)   # noqa: E731
-    else:
-        ex = lambda chi: exact_gaussian(pos, t, chi)     # noqa: E731
-    d = np.abs(T - ex(CHI))
-    return {"linf": float(d.max()), "l1": float(d.mean()), "chi_ratio": chi_fit(ex, T)}
-
-
 CASES = {"1d": ("heat_diffusion", 1, 10.0), "2d": ("heat_diffusion2d", 2, 3.2)}
 
 
@@ -128,17 +83,6 @@ def one(kind, N, form, hdx=1.2):
     r.moved = float(np.abs(r.fields["position"] - r.initial["position"]).max() * N)
     r.N, r.form, r.hdx = N, form, hdx
     return r
-
-
-def analytic_report(name, sim, history=None):
-    kind = "1d" if sim.dim == 1 else "2d"
-    M = measure(kind, sim.field("position"), sim.field("temperature"), sim.time)
-    ref = ("erf profiles of the periodic step" if kind == "1d"
-           else "spreading Gaussian (periodic images)")
-    return {"reference": ref, **M, "t": sim.time,
-            "lines": [f"analytic solution ({ref}) at t = {sim.time:.4g}, chi = {CHI:g}: "
-                      f"max |T - T_exact| {M['linf']:.3g}, mean {M['l1']:.3g} (contrast 1); "
-                      f"fitted chi_eff / chi = {M['chi_ratio']:.4f}"]}
 
 
 def validate(mode, out_dir):

@@ -7,7 +7,7 @@ Smoothness of the temperature field, at sample times during the run:
     S = rms over the drop's particles of (T_i - mean of T_j over the
         neighbours j of i within the kernel support 2h) / mean T
 
-(pysph_front.analysis_fields.neighbour_spread).  A linear temperature
+(pysph_front.analysis.fields.neighbour_spread).  A linear temperature
 gradient cancels in the neighbour mean away from the surface; particle-to-
 particle noise does not.  S is reported time-averaged over the contraction
 (t <= T_CONTRACT, where the block heats unevenly) and at the end, for the
@@ -16,7 +16,7 @@ neighbourhood is full).
 """
 import numpy as np
 
-from .. import analysis_fields as af
+from ..analysis import fields as af
 from . import CLAIM, LAW, MEASURED, Result, Row, judged
 from ._drop_runs import drop_state, figure, g, pct, run_case
 

@@ -8,18 +8,18 @@ Per run, on the final state:
 - clustered fraction (CASES.md): nearest neighbour closer than half the
   median nearest-neighbour distance; min pair / median;
 - paired fraction against the bulk spacing (m / rho_bulk)^(1/2)
-  (analysis_fields.pairing): once most particles have paired, the median
+  (analysis.fields.pairing): once most particles have paired, the median
   itself is a pair distance and the CASES.md fraction under-counts;
 - drops of >= 10 particles linked at LINK = 2 bulk spacings, and the
-  particles shed outside them (analysis_fields.drop_pieces);
+  particles shed outside them (analysis.fields.drop_pieces);
 plus the paired fraction over time (figure).
 """
 import numpy as np
 
 from .. import analysis
-from .. import analysis_fields as af
-from ..errors import SphError
-from ..tables import binodal
+from ..analysis import fields as af
+from ..core.errors import SphError
+from ..core.tables import binodal
 from . import CLAIM, Result, Row, judged
 from ._drop_runs import figure, g, run_case
 

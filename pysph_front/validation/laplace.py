@@ -7,7 +7,7 @@ overriding [particles] n: drop2d's block (dx = 1) / drop3d_large's cube
 thermostatted to T = 0.2, then
 sampled over a window (residual breathing averages out).  dp is the
 mechanical pressure of the bulk (the particles within R/2 of the centre),
-from the virial of libsph's pair forces (analysis_surface.bulk_virial_pressure)
+from the virial of libsph's pair forces (analysis.surface.bulk_virial_pressure)
 minus the vacuum outside (0); R is the equimolar radius.  The fit
 dp = p0 + (d - 1) sigma / R gives sigma and p0 with least-squares
 uncertainties (scaled by the reduced chi^2 where the scatter exceeds the
@@ -36,9 +36,11 @@ import time
 
 import numpy as np
 
-from .. import analysis_surface as asf
-from ..errors import SphError
+from ..analysis import surface as asf
+from ..core.errors import SphError
 from . import CLAIM, FAIL, LAW, MEASURED, Result, Row, judged
+from ._collision_drops import (COLLISION_CASE, COLLISION_KEY, RELAX_TAU, RESULT_FILE,  # noqa: F401
+                               SIGMA_2D_COLLISION, case_spec, relaxing_simulation)
 from ._surface import figure, formed_drop, g, pm, run_cached, sample_static
 
 TITLE = "Laplace law: the pressure jump of static drops against 1/R, and sigma"
@@ -71,24 +73,16 @@ REF_RMAX = 17.0
 #: the points, quenched disorder of each drop's particles included)
 CHI2_MAX = 3.0
 
-RESULT_FILE = "laplace_{mode}.json"
-
-#: the drops at the collision settings: the collision case whose drops they
-#: are, the lattice-disc radii per mode (the collision drops: 8 and 6), the
+#: the drops at the collision settings (of _collision_drops.COLLISION_CASE):
+#: the lattice-disc radii per mode (the collision drops: 8 and 6), the
 #: relaxation (the collision relaxes for 30), averaging window and samples
-COLLISION_CASE = "collision_headon"
 COLLISION_RADII = {"quick": (6.0, 8.0, 11.0),
                    "full": (6.0, 8.0, 10.0, 12.0, 14.0, 17.0, 20.0)}
 COLLISION_T_FORM = {"quick": 30.0, "full": 100.0}
 COLLISION_T_AVERAGE = {"quick": 10.0, "full": 30.0}
 COLLISION_SAMPLES = {"quick": 6, "full": 16}
-#: their entry in the result file (next to the dimensions' "2", "3")
-COLLISION_KEY = "2_collision"
 #: the row label of those drops
 COLLISION_LABEL = "laplace2d at the collision settings (T = 0.3, long)"
-#: sigma (value, error) measured so in the full report: what the collision
-#: validation uses when the report has not run this validation first
-SIGMA_2D_COLLISION = (1.846, 0.038)      # report/ (full): R = 6.0-20.2, 7 drops
 
 
 def sample_drops(label, sizes, make, t_avg, samples, log=None):
@@ -156,21 +150,19 @@ def measure(mode, dims=(2, 3), cache=None, log=None):
 def collision_drop(radius, t_form, cache=None):
     """A drop of the collision case (COLLISION_CASE) with lattice-disc radius
     ``radius``, made as the collision validation makes its drops
-    (collision.relaxing_simulation) and relaxed to t_form (cached in
+    (_collision_drops.relaxing_simulation) and relaxed to t_form (cached in
     ``cache``): the simulation (the caller closes it)."""
-    from . import collision
-    spec = collision.case_spec(COLLISION_CASE, **{"particles.radius": float(radius)})
-    sim = collision.relaxing_simulation(spec)
+    spec = case_spec(COLLISION_CASE, **{"particles.radius": float(radius)})
+    sim = relaxing_simulation(spec)
     return run_cached(sim, f"collision_r{radius:g}", t_form, cache)[0]
 
 
 def collision_settings():
     """The physics of the drops at the collision settings: dict (the
     relaxation's thermostat included)."""
-    from . import collision
-    spec = collision.case_spec(COLLISION_CASE)
+    spec = case_spec(COLLISION_CASE)
     return {**spec["physics"], "thermostat": "scaling", "thermostat_T": spec["temperature"],
-            "thermostat_tau": collision.RELAX_TAU, "dx": spec["dx"],
+            "thermostat_tau": RELAX_TAU, "dx": spec["dx"],
             "lattice": spec["lattice"], "temperature": spec["temperature"],
             "kernel": spec["kernel"], "case": COLLISION_CASE}
 

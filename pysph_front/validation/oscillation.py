@@ -10,7 +10,7 @@ rest; the formed state is shared through a snapshot cache), given the n = 2
 potential flow of velocity.oscillation with a surface speed eps omega R
 (eps = 0.05: the surface moves by about 5% of R), and followed for a few
 periods.  The signed n = 2 amplitude of the drop's second moments
-(analysis_surface.mode2_amplitude) is fitted with a damped cosine: the
+(analysis.surface.mode2_amplitude) is fitted with a damped cosine: the
 angular frequency omega (period 2 pi / omega) and the decay rate gamma,
 with least-squares uncertainties (inflated for the correlated residuals)
 plus the spread over sub-windows of the record (the drop is not a perfect
@@ -28,7 +28,7 @@ import time
 
 import numpy as np
 
-from .. import analysis_surface as asf
+from ..analysis import surface as asf
 from . import CLAIM, LAW, Result, Row, judged
 from . import laplace
 from ._surface import bulk_state, figure, formed_drop, g, oscillate, pm

@@ -2,7 +2,7 @@
 solution (cases/sod_shock.toml, cases/sod_shock3d.toml; issue 5).
 
 Sod's states (rho, u, p) = (1, 0, 1) | (0.125, 0, 0.1), ideal gas
-gamma = 1.4, compared at t = 0.2 with pysph_front.riemann (Toro's exact
+gamma = 1.4, compared at t = 0.2 with pysph_front.analysis.riemann (Toro's exact
 solver: p* = 0.30313, u* = 0.92745, shock at x = 0.3504) by L1 errors over
 the window -0.5 < x < 0.5 (integrals over x, taken as particle-volume
 (m / rho) weighted means, so 1D and 3D are comparable).
@@ -19,8 +19,9 @@ meet the same bound (measured 0.0170 / 0.0338 / 0.0158).
 """
 import numpy as np
 
-from .. import riemann
-from ..errors import SphError
+from ..analysis import riemann
+from ..analysis.sod_shock import WINDOW, l1_errors
+from ..core.errors import SphError
 from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, order, run
 
@@ -28,7 +29,6 @@ TITLE = "Sod shock tube (1D, 3D): L1 errors against the exact Riemann solution"
 ORDER = 61
 
 T_END = 0.2
-WINDOW = 0.5
 #: fitted L1 laws C h^p (see the module docstring) and the tolerance factor
 LAWS = {"rho": (0.40, 0.85), "u": (1.10, 0.90), "p": (0.40, 0.88)}
 TOL_FACTOR = 1.35
@@ -40,36 +40,11 @@ def tolerance(q, h):
     return TOL_FACTOR * C * h**p
 
 
-def l1_errors(pos, vel, rho, p, mass, t, window=WINDOW):
-    """L1 errors of density, velocity (x) and pressure over |x| < window:
-    dict, plus the exact profiles at the particles."""
-    x = pos[:, 0]
-    re, ue, pe = riemann.sample(x, t, riemann.SOD_LEFT, riemann.SOD_RIGHT, 1.4)
-    sel = np.abs(x) < window
-    w = (mass / rho)[sel]
-    W = w.sum()
-    return {"rho": float(np.sum(w * np.abs(rho - re)[sel]) / W),
-            "u": float(np.sum(w * np.abs(vel[:, 0] - ue)[sel]) / W),
-            "p": float(np.sum(w * np.abs(p - pe)[sel]) / W),
-            "transverse_u": float(np.abs(vel[sel, 1:]).max()) if vel.shape[1] > 1 else 0.0}
-
-
 def overrides(dim, dx_left, **extra):
     dxr = RATIO[dim] * dx_left
     o = {"particles.dx": dx_left, "particles.dx_right": dxr,
          "particles.mass": dx_left**dim, "kernel.h": 1.2 * dxr}
     return {**o, **extra}
-
-
-def analytic_report(name, sim, history=None):
-    E = l1_errors(sim.field("position"), sim.field("velocity"), sim.field("density"),
-                  sim.field("pressure"), sim.field("mass"), sim.time)
-    st = riemann.star_state(riemann.SOD_LEFT, riemann.SOD_RIGHT, 1.4)
-    return {"reference": "exact Riemann solution (Toro ch. 4)", **E, "t": sim.time,
-            "lines": [f"exact Riemann solution at t = {sim.time:.4g}: p* = {st['p']:.5f}, "
-                      f"u* = {st['u']:.5f}, shock at x = {st['wave_R']['speed'] * sim.time:.4f}",
-                      f"L1 errors over |x| < {WINDOW}: density {E['rho']:.4g}, velocity "
-                      f"{E['u']:.4g}, pressure {E['p']:.4g}"]}
 
 
 def _one(name, dim, dx, **extra):
@@ -131,7 +106,7 @@ def validate(mode, out_dir):
 def _continuity(dx):
     """The 1D case with the continuity equation (density set per side
     before init): reported, expected to fail with one h across the jump."""
-    from ..case_build import load_case
+    from ..run.load import load_case
     o = {"physics.threads": 1, **overrides(1, dx, **{"physics.density": "continuity"})}
     try:
         with load_case("sod_shock", **o) as sim:
@@ -149,7 +124,7 @@ def _continuity(dx):
 
 def _text(mode, runs, runs3, alt, base):
     st = riemann.star_state(riemann.SOD_LEFT, riemann.SOD_RIGHT, 1.4)
-    t = ["`sph run sod_shock` / `sph run sod_shock3d`.  Exact solution (pysph_front.riemann): "
+    t = ["`sph run sod_shock` / `sph run sod_shock3d`.  Exact solution (pysph_front.analysis.riemann): "
          f"p* = {st['p']:.5f}, u* = {st['u']:.5f}, rho*L = {st['rho_L']:.5f}, "
          f"rho*R = {st['rho_R']:.5f}, shock speed {st['wave_R']['speed']:.5f}.  Equal-mass "
          "particles (spacing ratio 8 in 1D, 2 in 3D), cubic spline, one h = 1.2 x the coarse "

@@ -32,7 +32,8 @@ import math
 
 import numpy as np
 
-from ..case_build import load_case
+from ..analysis.taylor_green import exact_rate, fit_rate
+from ..run.load import load_case
 from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, order, pct, run
 
@@ -44,10 +45,6 @@ CASE = "taylor_green"
 TOL_C = 1.35 * 60.0
 #: Re = 100: the target a converging scheme should meet (not met: see above)
 TARGET_RE100 = 0.10
-
-
-def exact_rate(nu, L=1.0):
-    return 16.0 * math.pi**2 * nu / L**2
 
 
 def _mode(pos, L=1.0):
@@ -66,12 +63,6 @@ def record(sim):
     amp = np.sum(m[:, None] * vel * mode) / mm
     d = sim.diagnostics()
     return d["kinetic"], 0.5 * amp * amp * mm, d["min_pair_distance"]
-
-
-def fit_rate(t, ke):
-    """-slope of log KE(t), least squares."""
-    t, ke = np.asarray(t), np.asarray(ke)
-    return float(-np.polyfit(t, np.log(ke), 1)[0])
 
 
 def overrides(N, eta=None, t_end=None):
@@ -124,28 +115,6 @@ def viscous_acceleration(N, eta=0.1):
     visc = acc[eta] - acc[0.0]
     exact = -(eta / 1.0) * 8.0 * math.pi**2 * vel
     return float(np.sum(visc * exact) / np.sum(exact * exact))
-
-
-def analytic_report(name, sim, history=None):
-    """For `sph run taylor_green`: the decay rate fitted to the run's
-    kinetic-energy history."""
-    nu = sim.get("eta") / sim.get("rho0")
-    L = sim.get("box_max_x") - sim.get("box_min_x")
-    ex = exact_rate(nu, L)
-    out = {"reference": "KE ~ exp(-16 pi^2 nu t / L^2)", "exact_rate": ex}
-    rows = history.rows if history is not None else []
-    if len(rows) >= 3:
-        t = np.array([r["time"] for r in rows])
-        ke = np.array([r["kinetic"] for r in rows])
-        rate = fit_rate(t, ke)
-        out.update(rate=rate, error=rate / ex - 1)
-        out["lines"] = [f"kinetic energy decay rate (fit of log KE over t = 0..{t[-1]:.4g}): "
-                        f"{rate:.4f} vs exact 16 pi^2 nu / L^2 = {ex:.4f} "
-                        f"({pct(rate / ex - 1)})"]
-    else:
-        out["lines"] = [f"exact decay rate 16 pi^2 nu / L^2 = {ex:.4f} (too few history rows "
-                        "to fit)"]
-    return out
 
 
 def validate(mode, out_dir):

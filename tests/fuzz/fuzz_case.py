@@ -50,8 +50,8 @@ def _estimate(case):
 def check_one(data, folder=None):
     """Load one fuzzed case file; raise only SphError subclasses."""
     import pysph_front as sph
-    from pysph_front import case as casemod
-    from pysph_front import case_build
+    from pysph_front.cases import case as casemod
+    from pysph_front.core.keys import lib_keys
 
     text = data.decode("utf-8", errors="replace")
     own = folder is None
@@ -62,17 +62,15 @@ def check_one(data, folder=None):
             f.write(text)
         try:
             case = casemod.read_case(path)
-            dim, kernel, eos = (case._raw.get(t, {}).get(k, d) if isinstance(case._raw.get(t), dict)
-                                else d for t, k, d in (("domain", "dim", 2),
-                                                       ("kernel", "name", "hyperbolic"),
-                                                       ("eos", "name", "vdw")))
+            dim, kernel, eos = (case.unchecked(t, k, d) for t, k, d in (
+                ("domain", "dim", 2), ("kernel", "name", "hyperbolic"), ("eos", "name", "vdw")))
             if not isinstance(dim, int) or isinstance(dim, bool) or not 1 <= dim <= 3:
                 dim = 2      # load_case reports the bad dim itself below
             if not isinstance(kernel, str) or kernel not in sph.kernels():
                 kernel = "hyperbolic"
             if not isinstance(eos, str) or eos not in sph.eos_names():
                 eos = "vdw"
-            case.validate(case_build.lib_keys(dim, kernel, eos))
+            case.validate(lib_keys(dim, kernel, eos))
             est = _estimate(case)
             if est is not None and est > MAX_PARTICLES:
                 return "large"
@@ -95,12 +93,14 @@ def main():
     import atheris
     with atheris.instrument_imports():
         import pysph_front  # noqa: F401  (instrumented: coverage of the loader)
-        import pysph_front.case  # noqa: F401
-        import pysph_front.case_build  # noqa: F401
-        import pysph_front.case_schema  # noqa: F401
-        import pysph_front.shapes  # noqa: F401
-        import pysph_front.lattice  # noqa: F401
-        import pysph_front.velocity  # noqa: F401
+        import pysph_front.cases.case  # noqa: F401
+        import pysph_front.cases.particles  # noqa: F401
+        import pysph_front.cases.schema  # noqa: F401
+        import pysph_front.cases.shapes  # noqa: F401
+        import pysph_front.cases.lattice  # noqa: F401
+        import pysph_front.cases.velocity  # noqa: F401
+        import pysph_front.core.keys  # noqa: F401
+        import pysph_front.run.load  # noqa: F401
     folder = tempfile.mkdtemp(prefix="sph_fuzz_case_")
     atheris.Setup(sys.argv, lambda data: check_one(data, folder))
     atheris.Fuzz()

@@ -96,7 +96,7 @@ def argv_of(data):
 
 
 def _tiny_case(name):
-    from pysph_front.case import PACKAGE_CASES
+    from pysph_front.cases.case import PACKAGE_CASES
     text = (PACKAGE_CASES / "drop2d.toml").read_text()
     text = text.replace("n = [20, 20]", "n = [6, 6]").replace("t_end = 150.0", "t_end = 0.05")
     text = text.replace("snapshot_every = 15.0", "snapshot_every = 0.03")
@@ -109,7 +109,7 @@ def prepare(folder):
     every case name the package has (so no name finds a large case) and
     'tiny', and runs/seed/ with the snapshots of steps 0 and 3."""
     from pysph_front import cli
-    from pysph_front.case import list_cases
+    from pysph_front.cases.case import list_cases
     folder = pathlib.Path(folder)
     (folder / "cases").mkdir(parents=True, exist_ok=True)
     for name in ["tiny", *list_cases()]:
@@ -154,14 +154,14 @@ def _particles(args):
     """A rough particle count of a run's case with its overrides (0 when
     it cannot be told: main reports the problem)."""
     from pysph_front import SphError, eos_names, kernels
-    from pysph_front.case import read_case
-    from pysph_front.case_build import _peek, lib_keys
+    from pysph_front.cases.case import peek, read_case
+    from pysph_front.core.keys import lib_keys
     try:
         case = read_case(args.case)
         overrides = dict(args.set)
-        dim = _peek(case, overrides, "domain", "dim", ("dim",), 2)[0]
-        kernel = _peek(case, overrides, "kernel", "name", ("kernel",), "hyperbolic")[0]
-        eos = _peek(case, overrides, "eos", "name", ("eos",), "vdw")[0]
+        dim = peek(case, overrides, "domain", "dim", ("dim",), 2)[0]
+        kernel = peek(case, overrides, "kernel", "name", ("kernel",), "hyperbolic")[0]
+        eos = peek(case, overrides, "eos", "name", ("eos",), "vdw")[0]
         if dim not in (1, 2, 3) or kernel not in kernels() or eos not in eos_names():
             return 0                     # refused before any particle is made
         keys = lib_keys(dim, kernel, eos)
@@ -283,10 +283,10 @@ def main():
     with atheris.instrument_imports():
         import pysph_front  # noqa: F401  (instrumented: coverage of the front end)
         import pysph_front.cli  # noqa: F401
-        import pysph_front.run_checks  # noqa: F401
-        import pysph_front.case  # noqa: F401
-        import pysph_front.case_build  # noqa: F401
-        import pysph_front.progress  # noqa: F401
+        import pysph_front.core.run_checks  # noqa: F401
+        import pysph_front.cases.case  # noqa: F401
+        import pysph_front.run.load  # noqa: F401
+        import pysph_front.run.progress  # noqa: F401
     template = prepare(tempfile.mkdtemp(prefix="sph_fuzz_cli_"))
     work = pathlib.Path(tempfile.mkdtemp(prefix="sph_fuzz_cli_"))
 

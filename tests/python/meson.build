@@ -27,6 +27,8 @@ python_tests = {
   'progress': 'test_progress.py',          # issue 11: progress bar or log lines
   'fuzz_cli': 'test_fuzz_cli.py',          # issue 11: tests/fuzz/corpus/cli replayed
   'plots': 'test_plots.py',                # issue 11: plot sets with the analytic answers, movie
+  'import_layers': 'test_import_layers.py', # issue 12: no import loop, layers import downward
+  'readme_python': 'test_readme_python.py', # issue 12: the README's Python examples run as written
 }
 slow_python_tests = {
   'drop2d_default': 'test_slow_drop2d.py',

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import pysph_front as sph
-from pysph_front._native import ffi, lib
+from pysph_front.core._native import ffi, lib
 from conftest import DROP_PARAMS, make_drop
 
 

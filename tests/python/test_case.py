@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import pysph_front as sph
-from pysph_front import case as casemod
-from pysph_front.case_build import run_settings
+from pysph_front.cases import case as casemod
+from pysph_front.cases.case import run_settings
 from conftest import ROOT
 
 GOOD = """\

@@ -135,7 +135,8 @@ def test_ctrl_c_writes_a_final_snapshot(tmp_path):
 
 def test_cases_found_from_cwd(tmp_path):
     (tmp_path / "cases").mkdir()
-    text = open(os.path.join(os.path.dirname(cli.__file__), "cases", "drop2d.toml")).read()
+    from pysph_front.cases.case import PACKAGE_CASES
+    text = (PACKAGE_CASES / "drop2d.toml").read_text()
     (tmp_path / "cases" / "mine.toml").write_text(text.replace("n = [20, 20]", "n = [5, 5]"))
     r = sph("list", cwd=tmp_path)
     assert "mine" in r.stdout

@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 
 import pysph_front as sph
-from pysph_front import c_words, cli
+from pysph_front import cli
+from pysph_front.core import c_words
+from pysph_front.run.progress import ProgressSettings
 
 from conftest import ROOT, make_drop
 
@@ -123,7 +125,7 @@ def test_python_gets_sph_errors(tmp_path):
                           (dict(steps=5, snapshot_every=math.nan), "snapshot_every = nan"),
                           (dict(steps=5, snapshot_every=-1), "snapshot_every = -1"),
                           (dict(steps=5, progress="fancy"), "progress"),
-                          (dict(steps=5, progress=sph.progress.ProgressSettings),
+                          (dict(steps=5, progress=ProgressSettings),
                            "progress=")):
             with pytest.raises(sph.BadValueError, match=re.escape(words)) as info:
                 sim.run(out=tmp_path / "never", report=False, **kw)
@@ -134,7 +136,7 @@ def test_python_gets_sph_errors(tmp_path):
         with pytest.raises(sph.BadValueError, match="max_steps = -1"):
             sim.run_until(1.0, -1)
         with pytest.raises(sph.BadValueError, match="every_seconds = 0"):
-            sph.progress.ProgressSettings(every_seconds=0)
+            ProgressSettings(every_seconds=0)
         assert sim.step_count == 0
     assert not (tmp_path / "never").exists()
     with pytest.raises(sph.CaseValueError, match=r"particles\.n = \[0, 0\]") as info:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import pysph_front as sph
-from pysph_front.errors import STATUS
+from pysph_front.core.errors import STATUS
 from conftest import make_drop
 
 

@@ -15,7 +15,7 @@ import time
 import pytest
 
 import pysph_front as sph
-from pysph_front.snapshots import list_snapshots
+from pysph_front.core.snapshots import list_snapshots
 
 from conftest import make_drop
 
@@ -74,7 +74,7 @@ def test_unmakeable_output_folder_is_a_clear_error(tmp_path):
 FULL_DISK_CHECK = textwrap.dedent("""
     import json, subprocess, sys
     import pysph_front as sph
-    from pysph_front.snapshots import list_snapshots
+    from pysph_front.core.snapshots import list_snapshots
     full, elsewhere = sys.argv[1], sys.argv[2]
     snaps = list_snapshots(full)
     steps = []

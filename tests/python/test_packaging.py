@@ -14,17 +14,26 @@ RUN_TESTS = "bash tools/run_tests.sh"
 
 
 def test_meson_installs_every_module():
-    """pysph_front/meson.build globs the package's .py files at configure
-    time; the glob must cover every module and the validation package."""
-    text = (ROOT / "pysph_front/meson.build").read_text()
+    """pysph_front/meson.build globs the top-level .py files at configure
+    time and enters every subpackage (each folder with an __init__.py),
+    whose meson.build globs, installs and copies its own; the globs must
+    cover every module."""
+    top = ROOT / "pysph_front"
+    text = (top / "meson.build").read_text()
     assert "glob(\"*.py\")" in text and "py_sources" in text
-    assert "subdir('validation')" in text
-    import subprocess, sys
+    listed = re.findall(r"'(\w+)'", re.search(r"subpackages = \[(.*?)\]", text).group(1))
+    packages = {p.parent.name for p in top.glob("*/__init__.py")}
+    assert set(listed) == packages and "validation" in packages
+    assert {p.parent for p in top.rglob("*.py")} <= {top} | {top / n for n in listed}
     glob = re.search(r"py_glob = '(.*)'\n", text).group(1).replace("\\\\", "\\")
-    out = subprocess.run([sys.executable, "-c", glob, str(ROOT / "pysph_front")],
-                         capture_output=True, text=True, check=True).stdout.split()
-    present = {p.name for p in (ROOT / "pysph_front").glob("*.py")} - {"_build_cffi.py"}
-    assert set(out) == present
+    for folder in [top] + [top / n for n in listed]:
+        if folder != top:
+            sub = (folder / "meson.build").read_text()
+            assert all(w in sub for w in ("py_glob", "install_sources", "fs.copyfile")), folder
+        out = subprocess.run([sys.executable, "-c", glob, str(folder)],
+                             capture_output=True, text=True, check=True).stdout.split()
+        present = {p.name for p in folder.glob("*.py")} - {"_build_cffi.py"}
+        assert set(out) == present, folder
 
 
 def test_pyproject():
@@ -80,7 +89,7 @@ def test_extension_links_libsph_statically():
 
 
 def test_version_check_at_import():
-    code = ("import pysph_front._native as n\n"
+    code = ("import pysph_front.core._native as n\n"
             "n.lib = type('L', (), {'SPH_VERSION_NUMBER': 100, 'sph_version_number': "
             "staticmethod(lambda: 200)})()\n"
             "try:\n    n.check_version()\nexcept ImportError as e:\n    print(e)\n")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import pysph_front as sph
-from pysph_front.particle_files import read_particles
+from pysph_front.cases.particle_files import read_particles
 
 CASE = """\
 [domain]

@@ -13,13 +13,14 @@ import numpy as np
 import pytest
 
 import pysph_front as sph
-from pysph_front import cli, plots, riemann
-from pysph_front.case_schema import PLOT_SETS
-from pysph_front.errors import CaseTypeError, SnapshotIOError
-from pysph_front.history import History
+from pysph_front import cli, plots
+from pysph_front.analysis import riemann
+from pysph_front.cases.schema import PLOT_SETS
+from pysph_front.core.errors import CaseTypeError, SnapshotIOError
+from pysph_front.core.history import History
 from pysph_front.plots import _setup, movie
-from pysph_front.validation.elliptical_drop import exact_axes
-from pysph_front.validation.heat_diffusion import exact_gaussian, exact_step
+from pysph_front.analysis.elliptical_drop import exact_axes
+from pysph_front.analysis.heat_diffusion import exact_gaussian, exact_step
 
 # tiny versions of the cases (same physics, a few hundred particles at most)
 TINY = {
@@ -93,7 +94,7 @@ def test_every_case_chooses_its_set():
                 "drop2d": "drop", "drop3d": "drop"}
     for name, path in sph.list_cases().items():
         case = sph.read_case(path)
-        value = case._raw.get("output", {}).get("plots", True)
+        value = case.unchecked("output", "plots", True)
         chosen = value if isinstance(value, str) else plots.DEFAULT_SET
         assert chosen in PLOT_SETS, name
         if name in expected:

@@ -14,7 +14,7 @@ import time
 import pytest
 
 from pysph_front import cli
-from pysph_front.progress import LogLines, Progress, ProgressSettings
+from pysph_front.run.progress import LogLines, Progress, ProgressSettings
 
 from conftest import ROOT
 

@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-from pysph_front import analysis_collision as ac
+from pysph_front.analysis import collision as ac
 from pysph_front.validation import collision as C
 
 

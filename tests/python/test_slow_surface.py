@@ -16,7 +16,7 @@ import pathlib
 import numpy as np
 import pytest
 
-from pysph_front import analysis_surface as asf
+from pysph_front.analysis import surface as asf
 from pysph_front.validation import laplace, oscillation
 
 #: CASES.md (an independent implementation, drop2d parameters)

@@ -1,8 +1,8 @@
-"""pysph_front.analysis_fields on synthetic data with known answers."""
+"""pysph_front.analysis.fields on synthetic data with known answers."""
 import numpy as np
 import pytest
 
-from pysph_front import analysis_fields as af
+from pysph_front.analysis import fields as af
 from pysph_front import shapes
 
 

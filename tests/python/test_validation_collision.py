@@ -1,10 +1,10 @@
-"""pysph_front.analysis_collision on synthetic data whose answer is known:
+"""pysph_front.analysis.collision on synthetic data whose answer is known:
 the dimensionless numbers, the two-drop set-up, the drop count and the
 outcome classification (the collision validation builds on these)."""
 import numpy as np
 import pytest
 
-from pysph_front import analysis_collision as ac
+from pysph_front.analysis import collision as ac
 from pysph_front import shapes
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pysph_front import load_case, velocity
-from pysph_front.errors import CaseError
+from pysph_front.core.errors import CaseError
 from pysph_front.validation import _analytic
 from pysph_front.validation import elliptical_drop as V
 

@@ -7,8 +7,9 @@ test_slow_heat_diffusion).  Bounds: pysph_front.validation.heat_diffusion
 import numpy as np
 import pytest
 
-from pysph_front import load_case, profiles
-from pysph_front.errors import CaseError
+from pysph_front import load_case
+from pysph_front.cases import profiles
+from pysph_front.core.errors import CaseError
 from pysph_front.validation import heat_diffusion as V
 
 

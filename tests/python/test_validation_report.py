@@ -1,4 +1,4 @@
-"""The report tool (pysph_front.report, `sph report`) on fake validation
+"""The report tool (pysph_front.cli.report, `sph report`) on fake validation
 modules: the table, the README sections, figures, run times, failures."""
 import json
 import math
@@ -7,7 +7,8 @@ import types
 
 import pytest
 
-from pysph_front import cli, report
+from pysph_front import cli
+from pysph_front.cli import report
 from pysph_front.validation import (FAIL, LAW, MEASURED, PASS, REGRESSION, Result, Row,
                                     discover, judged)
 

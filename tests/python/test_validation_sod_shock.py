@@ -9,8 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from pysph_front import load_case, riemann, shapes
-from pysph_front.errors import CaseError
+from pysph_front import load_case, shapes
+from pysph_front.analysis import riemann
+from pysph_front.core.errors import CaseError
 from pysph_front.validation import sod_shock as V
 
 # Toro's tests 1-5: left, right, (p*, u*, rho*L, rho*R) to his 5-6 digits

@@ -1,11 +1,11 @@
-"""pysph_front.analysis_surface on synthetic data whose answer is known:
+"""pysph_front.analysis.surface on synthetic data whose answer is known:
 drop axes and the n = 2 amplitude of deformed discs and balls, the pressure
 jump, the straight-line (Laplace) fit, the damped-cosine fit and its
 uncertainties, the autocorrelation time, and the Rayleigh / Lamb laws."""
 import numpy as np
 import pytest
 
-from pysph_front import analysis_surface as asf
+from pysph_front.analysis import surface as asf
 
 
 def uniform_ball(rng, dim, n, radius=1.0):

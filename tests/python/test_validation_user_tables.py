@@ -19,7 +19,7 @@ import pytest
 
 import pysph_front as sph
 from conftest import DROP_PARAMS
-from pysph_front.errors import STATUS, TableError
+from pysph_front.core.errors import STATUS, TableError
 
 VDW_PARAMS = {"a": (2.0, 0.0, 1e6), "b": (0.5, 0.0, 1e3), "k": (1.0, 1e-12, 1e6)}
 

@@ -28,7 +28,7 @@ Pairs come from pysph_front.analysis.pairs_within (a numpy cell list).
 """
 import numpy as np
 
-from . import analysis
+from . import drops as analysis
 
 
 def reference_spacing(density, mass=1.0, dim=2):

@@ -37,8 +37,8 @@ class ProgressSettings:
     every_steps: int = None
 
     def __post_init__(self):
-        from .errors import STATUS, BadValueError
-        from .run_checks import fail, step_count
+        from ..core.errors import STATUS, BadValueError
+        from ..core.run_checks import fail, step_count
         if self.mode not in MODES:
             raise BadValueError(STATUS["SPH_ERR_OPTION"],
                                 f"progress mode {self.mode!r}: must be one of {', '.join(MODES)}")
@@ -60,7 +60,7 @@ class ProgressSettings:
             return cls(mode="none")
         if isinstance(progress, str):
             return cls(mode=progress)
-        from .errors import STATUS, BadValueError
+        from ..core.errors import STATUS, BadValueError
         raise BadValueError(STATUS["SPH_ERR_OPTION"],
                             f"progress={progress!r}: must be True, False, one of "
                             f"{', '.join(MODES)} or a ProgressSettings")

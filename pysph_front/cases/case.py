@@ -1,23 +1,26 @@
 """Case files: finding, reading and checking them.
 
-A case is a TOML file with the tables of case_schema.  ``read_case`` parses
+A case is a TOML file with the tables of cases.schema.  ``read_case`` parses
 it into a Case; ``Case.validate`` checks every key and type against the
 schema and libsph's key lists, and every error names the file, the line and
 the valid keys.  Overrides (``load_case(name, eta=2)``, ``sph run --set
-physics.eta=2``) go through the same checks.  Building the Simulation is
-case_build's job.
+physics.eta=2``) go through the same checks.  ``peek`` reads the values
+needed before validation (dim, kernel, eos: they choose the keys), and
+``run_settings`` what [run] and [output] say about running.  The particles
+are cases.particles' job; building the Simulation is run.load's.
 """
 import difflib
 import pathlib
 import re
 import tomllib
 
-from . import case_schema as schema
-from .errors import (STATUS, CaseError, CaseKeyError, CaseNotFoundError,
-                     CaseSyntaxError, CaseTypeError)
+from . import schema as schema
+from ..core.errors import (STATUS, CaseError, CaseKeyError, CaseNotFoundError, CaseSyntaxError,
+                           CaseTypeError)
 
 DEFAULT_CASE = "drop2d"
-PACKAGE_CASES = pathlib.Path(__file__).resolve().parent / "cases"
+#: the case files installed with the package (cases/meson.build): this folder
+PACKAGE_CASES = pathlib.Path(__file__).resolve().parent
 
 
 def case_dirs():
@@ -106,13 +109,19 @@ class Case:
     def get(self, table, key, default=None):
         return self.tables[table].get(key, default)
 
+    def unchecked(self, table, key, default=None):
+        """``key`` of ``[table]`` as the file wrote it, before (or without)
+        validate; ``default`` when absent or when ``table`` is not a table."""
+        values = self._raw.get(table)
+        return values.get(key, default) if isinstance(values, dict) else default
+
     def has(self, table, key):
         return key in self.tables[table]
 
     # ---- checking ----------------------------------------------------------
     def validate(self, lib_keys):
         """Check the raw data against the schema; fill ``tables``.  lib_keys
-        as in case_schema.valid_keys."""
+        as in schema.valid_keys."""
         for key, value in self._raw.items():
             if isinstance(value, dict):
                 if key not in schema.TABLES:
@@ -123,7 +132,7 @@ class Case:
                 for k, v in value.items():
                     self._set(key, k, v, lib_keys, None)
             elif key in schema.ROOT_KEYS:
-                self._check_type("", key, value, schema.ROOT_KEYS[key], None)
+                self.check_type("", key, value, schema.ROOT_KEYS[key], None)
             else:
                 raise CaseKeyError(
                     STATUS["SPH_ERR_UNKNOWN_KEY"],
@@ -147,12 +156,14 @@ class Case:
                 STATUS["SPH_ERR_UNKNOWN_KEY"],
                 f"{at}: unknown key '{key}' in [{table}]{hint}; valid keys in "
                 f"[{table}]: {', '.join(sorted(valid, key=str.lower)) or '(none)'}")
-        self._check_type(table, key, value, valid[key], origin)
+        self.check_type(table, key, value, valid[key], origin)
         self.tables[table][key] = value
         if origin:
             self._where[(table, key)] = origin
 
-    def _check_type(self, table, key, value, kind, origin):
+    def check_type(self, table, key, value, kind, origin):
+        """Raise CaseTypeError unless ``value`` is of schema type ``kind``;
+        the message names ``origin`` (or the key's file and line)."""
         if not schema.type_ok(kind, value):
             at = origin or self.where(table or None, key)
             name = f"[{table}] {key}" if table else key
@@ -186,6 +197,28 @@ class Case:
         if table == "run" and k in ("t_end", "steps"):   # one replaces the other
             self.tables["run"].pop("steps" if k == "t_end" else "t_end", None)
         return table, k
+
+
+def peek(case, overrides, table, key, aliases, default):
+    """(value, where) of a key needed before validation (dim, kernel, eos):
+    an override by "table.key" or by one of ``aliases`` first, else the
+    file's value, else ``default``."""
+    for k in (f"{table}.{key}", *aliases):
+        if k in overrides:
+            return overrides[k], f"override {k}={overrides[k]!r}"
+    return case.unchecked(table, key, default), case.where(table, key)
+
+
+def run_settings(case):
+    """What [run] and [output] say about running: t_end, steps,
+    snapshot_every, out, plots."""
+    return {
+        "t_end": case.get("run", "t_end"),
+        "steps": case.get("run", "steps"),
+        "snapshot_every": case.get("output", "snapshot_every"),
+        "out": case.get("output", "dir", f"runs/{case.name}"),
+        "plots": case.get("output", "plots", True),
+    }
 
 
 def read_case(name_or_path=None):

@@ -1,4 +1,8 @@
-"""Simulation: one libsph simulation (an ``sph_sim *``) as a Python object.
+"""SimulationBase: one libsph simulation (an ``sph_sim *``) as a Python
+object: set-up, stepping, fields, diagnostics and snapshots.  The public
+``pysph_front.Simulation`` (run/simulation.py) is this class plus ``run()``,
+the run with snapshots, history, plots and a summary; it lives in the run
+layer because that run needs the layers above this one.
 
     with Simulation(2, kernel="hyperbolic", h=1.0, H=2.0, eta=1.0) as sim:
         sim.add_particles(pos, mass=1.0, temperature=0.2)
@@ -51,8 +55,9 @@ def _ptr(a):
     return ffi.cast("double *", ffi.from_buffer(a)) if a.size else ffi.NULL
 
 
-class Simulation:
-    """A libsph simulation in ``dim`` dimensions.
+class SimulationBase:
+    """A libsph simulation in ``dim`` dimensions (without ``run()``: see
+    pysph_front.Simulation).
 
     kernel, eos: registry names (see ``kernels()``, ``eos_names()``).
     params: parameter and option keys (CASES.md vocabulary), as in ``set``.
@@ -273,14 +278,6 @@ class Simulation:
         max_steps = step_count(max_steps, "max_steps")
         self._check(lib.sph_run_until(self._sim, t_end, max_steps))
         return self
-
-    def run(self, t_end=None, steps=None, snapshot_every=None, out=None,
-            progress=True, **kwargs):
-        """Run with snapshots, history, plots and a summary: see
-        pysph_front.runner.run.  Returns the summary dict."""
-        from .runner import run
-        return run(self, t_end=t_end, steps=steps, snapshot_every=snapshot_every,
-                   out=out, progress=progress, **kwargs)
 
     @property
     def time(self):

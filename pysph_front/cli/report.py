@@ -40,7 +40,7 @@ import sys
 import time
 import traceback
 
-from .validation import BASES, FAIL, MEASURED, PASS, Result, Row, VERDICTS, discover
+from ..validation import BASES, FAIL, MEASURED, PASS, Result, Row, VERDICTS, discover
 
 #: the columns of the report table
 COLUMNS = ("case", "quantity", "law or claim, with its tolerance", "ours", "error",
@@ -334,8 +334,8 @@ def write_report(mode="full", out="report", work=None, only=None, modules=None, 
     if kept:                            # an update: the time of every section
         total = sum(s for _, _, _, s, _ in sections)
     try:
-        import pysph_front
-        version = pysph_front.__version__
+        from ..core._native import lib, text
+        version = text(lib.sph_version_string())      # pysph_front.__version__
     except Exception:  # the report tool itself needs no compiled libsph
         version = ""
     # an updated report holds every section: the command without --only makes it

@@ -3,8 +3,8 @@ grouped as a case file groups them (param_groups: values that do not apply
 are left out), the diagnostics and each field's range; as text or JSON."""
 import numpy as np
 
-from . import param_groups
-from .tables import field_names
+from ..cases import param_groups
+from ..core.tables import field_names
 
 DIAGNOSTICS = ("kinetic", "internal", "total", "mean_temperature", "max_speed",
                "min_pair_distance", "mean_neighbours", "momentum", "angular_momentum")

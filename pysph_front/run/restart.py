@@ -13,9 +13,10 @@ the snapshot; otherwise the run goes on without a case file.
 import json
 import pathlib
 
-from .case import Case, list_cases, read_case
-from .case_build import _peek, lib_keys, particles
-from .errors import STATUS, CaseError, CaseMismatchError
+from ..cases.case import Case, list_cases, peek, read_case
+from ..cases.particles import particles
+from ..core.errors import STATUS, CaseError, CaseMismatchError
+from ..core.keys import lib_keys
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
@@ -68,7 +69,7 @@ def differences(case, sim, count=True):
             ("dimension", "domain", "dim", 2, sim.dim),
             ("kernel", "kernel", "name", "hyperbolic", sim.kernel),
             ("EOS", "eos", "name", "vdw", sim.eos)):
-        value, where = _peek(case, {}, table, key, (), default)
+        value, where = peek(case, {}, table, key, (), default)
         if value != actual:
             found.append(f"{what}: snapshot {actual!r}, case {value!r} ({where})")
     if found:

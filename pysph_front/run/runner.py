@@ -16,12 +16,13 @@ import math
 import pathlib
 import time as _time
 
-from .errors import STATUS, RunExistsError, SphError, UnstableError, make_error
-from .history import History
+from ..core.errors import STATUS, RunExistsError, SphError, UnstableError, make_error
+from ..core.history import History
 from .progress import Progress, ProgressSettings, StopOnInterrupt
 from .run_folder import remove_run, run_files, supersede
-from .snapshots import SnapshotSeries, snapshot_name
-from . import run_checks, summary as _summary
+from ..core.snapshots import SnapshotSeries, snapshot_name
+from ..core import run_checks
+from . import summary as _summary
 
 CHUNK_SECONDS = 0.2
 HISTORY_ROWS = 300
@@ -33,7 +34,7 @@ def _targets(sim, t_end, steps):
     case = getattr(sim, "case", None)
     names, where = ("t_end", "steps"), (None, None)
     if t_end is None and steps is None and case is not None:
-        from .case_build import run_settings
+        from ..cases.case import run_settings
         rs = run_settings(case)
         t_end, steps = rs["t_end"], rs["steps"]
         names = ("run.t_end", "run.steps")
@@ -215,5 +216,5 @@ def run(sim, t_end=None, steps=None, snapshot_every=None, out=None, progress=Tru
 
 
 def _plot(out, sim, history, s):
-    from .plots import plot_state
+    from ..plots import plot_state
     return plot_state(out, sim, history, s)

@@ -9,8 +9,8 @@ the artificial stress's when artificial_stress = 0.
 """
 import math
 
-from .case_schema import TABLES, lib_table
-from .tables import eos_info
+from .schema import TABLES, lib_table
+from ..core.tables import eos_info
 
 #: parameters that only mean something when another one is on
 DEPENDS = {

@@ -34,7 +34,7 @@ import pathlib
 
 import numpy as np
 
-from .errors import STATUS, ParticleError, SnapshotIOError, SphError
+from ..core.errors import STATUS, ParticleError, SnapshotIOError, SphError
 
 #: the fields a particle file may hold, in the order add_particles takes them
 FIELDS = ("position", "velocity", "mass", "temperature")
@@ -205,8 +205,8 @@ def _read_hdf5(path, dim, dataset):
 def _read_snapshot(path):
     """The fields of a libsph snapshot, through libsph's reader (checks the
     format and needs no h5py)."""
-    from .simulation import Simulation
-    with Simulation.read(path) as sim:
+    from ..core.simulation import SimulationBase
+    with SimulationBase.read(path) as sim:
         label = f"dataset {SNAPSHOT_POSITION.rsplit('/', 1)[0]}/%s (a {sim.dim}D libsph snapshot)"
         return {field: (sim.field(field), label % field) for field in FIELDS}
 

@@ -18,7 +18,7 @@ import json
 import pathlib
 import re
 
-from .snapshots import list_snapshots, write_xdmf
+from ..core.snapshots import list_snapshots, write_xdmf
 
 #: files every run writes, besides snapshots and the XDMF index
 RECORDS = ("summary.json", "history.csv")
@@ -50,7 +50,7 @@ def run_files(folder):
     found = {p for _, p in list_snapshots(folder)}
     found |= {p for p in folder.glob("*.xdmf")}
     found |= {p for p in folder.glob("snapshot_*.h5.tmp") if PARTIAL.search(p.name)}
-    from .plots import all_files      # every plot set's files, and the movie
+    from ..plots import all_files      # every plot set's files, and the movie
     for name in {*RECORDS, *all_files(), *_listed_files(folder)}:
         found.add(folder / name)
     return sorted(p for p in found if p.is_file())

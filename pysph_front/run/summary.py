@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from . import analysis
-from .errors import SphError
-from .tables import binodal
+from .. import analysis
+from ..core.errors import SphError
+from ..core.tables import binodal
 
 
 def _jsonable(x):
@@ -65,7 +65,7 @@ def summarise(sim, history, wall_s, steps_run, status, name, outputs=None):
     }
     if sim.n:
         s.update(drop_report(sim))
-        from .analytic import report as analytic_report
+        from ..analysis.analytic import report as analytic_report
         analytic = analytic_report(name, sim, history)
         if analytic is not None:
             s["analytic"] = analytic

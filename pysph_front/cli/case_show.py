@@ -4,8 +4,8 @@ case's own keys, and the run settings, each with its value and where it
 came from - "default", the case file and line, "--set KEY=VALUE", a
 command-line option (--t-end, --threads, ...) or "snapshot" (a restart).
 """
-from . import param_groups
-from .case_schema import TABLES
+from ..cases import param_groups
+from ..cases.schema import TABLES
 
 
 def source(case, table, key, snapshot=False):

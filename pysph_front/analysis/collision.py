@@ -28,7 +28,7 @@ plain arrays (METHOD.md 8.4; CASES.md 'collision_headon, collision_offcenter').
 """
 import numpy as np
 
-from . import analysis
+from . import drops as analysis
 
 #: outcome names
 COALESCENCE = "coalescence"

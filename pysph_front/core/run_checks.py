@@ -91,7 +91,7 @@ def run_table(case):
 
 def block_counts(case, n, dim):
     """[particles] n of a block: each count >= 1 (the number of counts is
-    case_build's check)."""
+    cases.particles' check)."""
     if len(n) == dim and not all(k >= 1 for k in n):
         fail("particles.n", n, f"{dim} whole numbers >= 1 (lattice repetitions per axis)",
              case.where("particles", "n"))
@@ -121,7 +121,7 @@ def smoothing_lengths(case, sim, cohesive):
 def cli_targets(args, sim, settings, case, restart=False):
     """(t_end, steps, snapshot_every) of ``sph run``: --t-end / --steps /
     --snapshot-every when given, else the values of ``case``'s [run] and
-    [output] (``settings``: case_build.run_settings(case)), each checked and
+    [output] (``settings``: cases.case.run_settings(case)), each checked and
     named as the user gave it; an end time must not precede the snapshot's
     on a restart.  t_end and steps are both None when nothing gives one."""
     start, what = sim.time, ("the snapshot's time" if restart else "the start time")

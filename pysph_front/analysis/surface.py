@@ -35,7 +35,7 @@ Rayleigh cases (issue 4, items 4 and 5), on plain numpy arrays.
 """
 import numpy as np
 
-from . import analysis as _analysis
+from . import drops as _analysis
 
 # ---------------------------------------------------------------------------
 # geometry of a drop
@@ -167,7 +167,7 @@ def pair_forces(pos, mass, density, pressure_short, density_long, pressure_cohes
              - (pc_a/rhoH_a^2 + pc_b/rhoH_b^2) grad_a W(H)],
     the viscous stress left out (zero at rest).  Returns (i, j, F) with F
     (npairs, dim) the force on i from j."""
-    from .tables import kernel_dw, kernel_support
+    from ..core.tables import kernel_dw, kernel_support
     pos = np.asarray(pos, dtype=np.float64)
     n, dim = pos.shape
     m = _mass(mass, n)

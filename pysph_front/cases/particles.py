@@ -1,21 +1,19 @@
-"""From a case file to a Simulation ready to init: ``load_case``.
+"""The particles of a case's [particles] table: ``particles(case, dim)``
+gives (pos, vel, mass, temperature) from the shape (shapes, lattice), the
+velocity field (velocity), the temperature profile (profiles) or a particle
+file (particle_files), and rejects every key the chosen shape, velocity and
+profile do not use.
 
-    sim = load_case("drop2d", eta=2.0, t_end=10)
-    sim = load_case("cases/drop2d.toml", **{"physics.eta": 2.0})
-
-Every libsph error while applying the case (a value out of range, an
-unknown kernel) is re-raised with the file and line of the key prepended.
+    pos, vel, mass, temperature = particles(read_case("drop2d").validate(keys), 2)
 """
 import pathlib
 
 import numpy as np
 
+from ..core import run_checks
+from ..core.errors import STATUS, CaseError, CaseKeyError, SphError
 from . import lattice as _lattice
-from . import particle_files, profiles, run_checks, shapes, velocity
-from .case import Case, read_case
-from .errors import STATUS, CaseError, CaseKeyError, CaseValueError, ParameterError, SphError
-from .simulation import Simulation
-from .tables import eos_info
+from . import particle_files, profiles, shapes, velocity
 
 # which [particles] keys each shape / velocity field uses
 COMMON = {"lattice", "shape", "dx", "centre", "mass", "temperature", "velocity",
@@ -29,93 +27,6 @@ VELOCITY_KEYS = {"rest": set(), "uniform": {"u"}, "oscillation": {"mode", "ampli
                  "taylor_green": {"speed", "wavelength"}}
 TEMPERATURE_KEYS = {"uniform": set(), "step": {"temperature_right", "interface"},
                     "gaussian": {"temperature_amplitude", "temperature_width"}}
-
-
-def _peek(case, overrides, table, key, aliases, default):
-    """A value needed before validation (dim, kernel, eos)."""
-    for k in (f"{table}.{key}", *aliases):
-        if k in overrides:
-            return overrides[k], f"override {k}={overrides[k]!r}"
-    value = case._raw.get(table, {}).get(key, default) if isinstance(case._raw.get(table), dict) \
-        else default
-    return value, case.where(table, key)
-
-
-def _located(where, exc):
-    """The same exception class with the location prepended (a value out of
-    range: a CaseValueError, still a ParameterError)."""
-    cls = CaseValueError if exc.status == "SPH_ERR_RANGE" and isinstance(exc, ParameterError) \
-        else type(exc)
-    return cls(exc.code, f"{where}: {exc.message}")
-
-
-def lib_keys(dim, kernel, eos):
-    """(param keys, option keys, EOS param keys) of libsph for that set-up."""
-    with Simulation(dim, kernel=kernel, eos=eos) as probe:
-        return probe.param_keys(), probe.option_keys(), list(eos_info(eos)["params"])
-
-
-def load_case(name_or_path=None, **overrides):
-    """A Simulation built from a case file (by name or path; None = the
-    default case), with overrides by key ("eta", "physics.eta", "kernel",
-    ...).  Particles are added; call init() or run() next.  The Case is kept
-    as ``sim.case``."""
-    case = read_case(name_or_path)
-    setup = {}
-    for what, table, key, aliases, default, kind in (
-            ("dim", "domain", "dim", ("dim",), 2, "int"),
-            ("kernel", "kernel", "name", ("kernel",), "hyperbolic", "str"),
-            ("eos", "eos", "name", ("eos",), "vdw", "str")):
-        value, where = _peek(case, overrides, table, key, aliases, default)
-        case._check_type(table, key, value, kind, where)
-        setup[what] = (value, where)
-    try:
-        keys = lib_keys(setup["dim"][0], setup["kernel"][0], setup["eos"][0])
-    except SphError as exc:
-        code = exc.status
-        where = {"SPH_ERR_DIM": setup["dim"][1], "SPH_ERR_UNKNOWN_KERNEL": setup["kernel"][1],
-                 "SPH_ERR_UNKNOWN_EOS": setup["eos"][1]}.get(code, str(case.path))
-        raise _located(where, exc) from None
-    case.validate(keys)
-    for key, value in overrides.items():
-        case.override(key, value, keys)
-    run_checks.run_table(case)
-    return build(case, keys)
-
-
-def build(case: Case, keys):
-    """The Simulation for a validated case."""
-    dim = case.get("domain", "dim", 2)
-    sim = Simulation(dim, kernel=case.get("kernel", "name", "hyperbolic"),
-                     eos=case.get("eos", "name", "vdw"))
-    try:
-        params, options, _ = keys
-        for table, values in case.tables.items():
-            for key, value in values.items():
-                if key in params or key in options:
-                    try:
-                        sim.set(**{key: value})
-                    except SphError as exc:
-                        raise _located(case.where(table, key), exc) from None
-        run_checks.smoothing_lengths(case, sim, eos_info(sim.eos)["cohesive"])
-        pos, vel, mass, temperature = particles(case, dim)
-        run_checks.particles_exist(case, pos)
-        try:
-            sim.add_particles(pos, vel, mass=mass, temperature=temperature)
-        except SphError as exc:
-            raise _located(case.where("particles"), exc) from None
-        if case.has("particles", "initial_density"):
-            # a prescribed start (e.g. rho0 at a free surface, where the
-            # summation at init would give a kernel-deficient density)
-            try:
-                sim.set_field("density", case.get("particles", "initial_density"))
-            except SphError as exc:
-                raise _located(case.where("particles", "initial_density"), exc) from None
-    except BaseException:
-        sim.close()
-        raise
-    sim.case = case
-    return sim
 
 
 def _need(case, key, why):
@@ -240,15 +151,3 @@ def _file_particles(case, dim):
     except SphError as exc:
         key = "" if where.startswith("override ") else f" [particles] file = {name!r}:"
         raise CaseError(exc.code, f"{where}:{key} {exc.message}") from None
-
-
-def run_settings(case):
-    """What [run] and [output] say about running: t_end, steps,
-    snapshot_every, out, plots."""
-    return {
-        "t_end": case.get("run", "t_end"),
-        "steps": case.get("run", "steps"),
-        "snapshot_every": case.get("output", "snapshot_every"),
-        "out": case.get("output", "dir", f"runs/{case.name}"),
-        "plots": case.get("output", "plots", True),
-    }

@@ -8,7 +8,7 @@ would misread the library's structures.
 import pathlib
 
 try:
-    from ._libsph import ffi, lib  # noqa: F401  (re-exported)
+    from .._libsph import ffi, lib  # noqa: F401  (re-exported)
 except ImportError as exc:
     _here = pathlib.Path(__file__).resolve().parent
     raise ImportError(

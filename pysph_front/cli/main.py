@@ -32,11 +32,11 @@ import os
 import pathlib
 import sys
 
-from .progress import MODES
+from ..run.progress import MODES
 
 
 def _key_value(text):
-    from .case import parse_value
+    from ..cases.case import parse_value
     key, sep, value = text.partition("=")
     if not sep or not key.strip():
         raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got '{text}'")
@@ -153,9 +153,9 @@ def main(argv=None):
 def _main(argv):
     parser = build_parser()
     args = parser.parse_args(argv)
-    from .errors import BadValueError, SphError
+    from ..core.errors import BadValueError, SphError
     if args.version:
-        from .versions import version_lines
+        from ..core.versions import version_lines
         print("\n".join(version_lines()))
         return 0
     if args.command is None:
@@ -177,9 +177,11 @@ def _main(argv):
 
 
 def cmd_run(args):
-    from . import restart, run_checks
-    from .case_build import load_case, run_settings
-    from .errors import CaseMismatchError, RunExistsError
+    from ..run import restart
+    from ..core import run_checks
+    from ..cases.case import run_settings
+    from ..run.load import load_case
+    from ..core.errors import CaseMismatchError, RunExistsError
     if args.case is not None and restart.is_snapshot(args.case):
         if args.restart:
             return _usage(f"CASE {args.case} is a snapshot, and --restart {args.restart} "
@@ -192,7 +194,7 @@ def cmd_run(args):
     overrides = dict(args.set)
     snap = pathlib.Path(args.restart) if args.restart else None
     if snap is not None:
-        from .simulation import Simulation
+        from ..run.simulation import Simulation
         sim = Simulation.read(snap)
         try:
             try:
@@ -248,8 +250,8 @@ def cmd_run(args):
 def _progress(args):
     """The ProgressSettings of --progress, --log-every, --log-steps and
     --no-progress (checked, named as typed)."""
-    from .progress import ProgressSettings
-    from .run_checks import fail, step_count
+    from ..run.progress import ProgressSettings
+    from ..core.run_checks import fail, step_count
     every = 10.0 if args.log_every is None else args.log_every
     if not 0 < every < float("inf"):
         fail("--log-every", every, "a finite number of seconds > 0")
@@ -262,7 +264,7 @@ def _progress(args):
 def _dry_run(args, sim, case, settings, out, targets, snap):
     """--dry-run: print the resolved set-up with the source of every value."""
     from .case_show import rows, source, text_lines
-    from .run_folder import run_files
+    from ..run.run_folder import run_files
     t_end, steps, every = targets
 
     def origin(table, key, option):
@@ -313,8 +315,8 @@ def _refusal(exc, restarting):
 
 
 def cmd_list(args):
-    from . import tables
-    from .case import list_cases, read_case
+    from ..core import tables
+    from ..cases.case import list_cases, read_case
     print("cases (sph run NAME):")
     for name, path in list_cases().items():
         try:
@@ -340,7 +342,7 @@ def cmd_list(args):
 
 
 def cmd_info(args):
-    from .simulation import Simulation
+    from ..run.simulation import Simulation
     from .snapshot_info import describe, text_lines
     with Simulation.read(args.snapshot) as sim:
         info = describe(sim, args.snapshot)
@@ -352,12 +354,12 @@ def cmd_info(args):
 
 
 def cmd_plot(args):
-    from .history import History
-    from .plots import plot_state
-    from .simulation import Simulation
-    from .snapshots import list_snapshots
-    from .summary import drop_report
-    from .errors import STATUS, SnapshotIOError
+    from ..core.history import History
+    from ..plots import plot_state
+    from ..run.simulation import Simulation
+    from ..core.snapshots import list_snapshots
+    from ..run.summary import drop_report
+    from ..core.errors import STATUS, SnapshotIOError
     folder = pathlib.Path(args.run_dir)
     if not folder.is_dir():
         what = "is not a folder" if folder.exists() else "does not exist"
@@ -389,7 +391,7 @@ def cmd_plot(args):
     for n in names:
         print(folder / n)
     if args.movie:
-        from .plots.movie import write_movie
+        from ..plots.movie import write_movie
         print(write_movie(folder))
     return 0
 

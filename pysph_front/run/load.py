@@ -1,0 +1,88 @@
+"""From a case file to a Simulation ready to init: ``load_case``.
+
+    sim = load_case("drop2d", eta=2.0, t_end=10)
+    sim = load_case("cases/drop2d.toml", **{"physics.eta": 2.0})
+
+Every libsph error while applying the case (a value out of range, an
+unknown kernel) is re-raised with the file and line of the key prepended.
+The keys a case is checked against come from libsph's key tables
+(core.keys.lib_keys), without a simulation.
+"""
+from ..cases.case import Case, peek, read_case
+from ..cases.particles import particles
+from ..core import run_checks
+from ..core.errors import CaseValueError, ParameterError, SphError
+from ..core.keys import lib_keys
+from ..core.tables import eos_info
+from .simulation import Simulation
+
+
+def _located(where, exc):
+    """The same exception class with the location prepended (a value out of
+    range: a CaseValueError, still a ParameterError)."""
+    cls = CaseValueError if exc.status == "SPH_ERR_RANGE" and isinstance(exc, ParameterError) \
+        else type(exc)
+    return cls(exc.code, f"{where}: {exc.message}")
+
+
+def load_case(name_or_path=None, **overrides):
+    """A Simulation built from a case file (by name or path; None = the
+    default case), with overrides by key ("eta", "physics.eta", "kernel",
+    ...).  Particles are added; call init() or run() next.  The Case is kept
+    as ``sim.case``."""
+    case = read_case(name_or_path)
+    setup = {}
+    for what, table, key, aliases, default, kind in (
+            ("dim", "domain", "dim", ("dim",), 2, "int"),
+            ("kernel", "kernel", "name", ("kernel",), "hyperbolic", "str"),
+            ("eos", "eos", "name", ("eos",), "vdw", "str")):
+        value, where = peek(case, overrides, table, key, aliases, default)
+        case.check_type(table, key, value, kind, where)
+        setup[what] = (value, where)
+    try:
+        keys = lib_keys(setup["dim"][0], setup["kernel"][0], setup["eos"][0])
+    except SphError as exc:
+        code = exc.status
+        where = {"SPH_ERR_DIM": setup["dim"][1], "SPH_ERR_UNKNOWN_KERNEL": setup["kernel"][1],
+                 "SPH_ERR_UNKNOWN_EOS": setup["eos"][1]}.get(code, str(case.path))
+        raise _located(where, exc) from None
+    case.validate(keys)
+    for key, value in overrides.items():
+        case.override(key, value, keys)
+    run_checks.run_table(case)
+    return build(case, keys)
+
+
+def build(case: Case, keys):
+    """The Simulation for a validated case."""
+    dim = case.get("domain", "dim", 2)
+    sim = Simulation(dim, kernel=case.get("kernel", "name", "hyperbolic"),
+                     eos=case.get("eos", "name", "vdw"))
+    try:
+        params, options, _ = keys
+        for table, values in case.tables.items():
+            for key, value in values.items():
+                if key in params or key in options:
+                    try:
+                        sim.set(**{key: value})
+                    except SphError as exc:
+                        raise _located(case.where(table, key), exc) from None
+        run_checks.smoothing_lengths(case, sim, eos_info(sim.eos)["cohesive"])
+        pos, vel, mass, temperature = particles(case, dim)
+        run_checks.particles_exist(case, pos)
+        try:
+            sim.add_particles(pos, vel, mass=mass, temperature=temperature)
+        except SphError as exc:
+            raise _located(case.where("particles"), exc) from None
+        if case.has("particles", "initial_density"):
+            # a prescribed start (e.g. rho0 at a free surface, where the
+            # summation at init would give a kernel-deficient density)
+            try:
+                sim.set_field("density", case.get("particles", "initial_density"))
+            except SphError as exc:
+                raise _located(case.where("particles", "initial_density"), exc) from None
+    except BaseException:
+        sim.close()
+        raise
+    sim.case = case
+    return sim
