@@ -28,7 +28,9 @@ This module only gathers the public names.  Importing it checks that the
 sph.h the extension was compiled with and the libsph it runs have the same
 version.
 """
-from .core._native import ffi as _ffi, lib as _lib, text as _text  # noqa: F401  (first: the check)
+# first: loading the extension checks its version against libsph's
+from .core._native import ffi as _ffi, lib as _lib, text as _text  # noqa: F401
+
 from . import analysis
 from .cases import lattice, shapes, velocity
 from .cases.case import DEFAULT_CASE, find_case, list_cases, read_case

@@ -14,9 +14,9 @@ import pathlib
 import re
 import tomllib
 
-from . import schema as schema
 from ..core.errors import (STATUS, CaseError, CaseKeyError, CaseNotFoundError, CaseSyntaxError,
                            CaseTypeError)
+from . import schema
 
 DEFAULT_CASE = "drop2d"
 #: the case files installed with the package (cases/meson.build): this folder

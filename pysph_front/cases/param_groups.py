@@ -9,8 +9,8 @@ the artificial stress's when artificial_stress = 0.
 """
 import math
 
-from .schema import TABLES, lib_table
 from ..core.tables import eos_info
+from .schema import TABLES, lib_table
 
 #: parameters that only mean something when another one is on
 DEPENDS = {

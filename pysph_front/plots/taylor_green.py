@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from ..analysis.taylor_green import exact_rate
 from ..analysis import typical_spacing
+from ..analysis.taylor_green import exact_rate
 from ._style import colorbar, exact_style, figure, label, marker_area, plain
 
 FILES = ("decay.png", "velocity.png", "history.png")

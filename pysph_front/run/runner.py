@@ -16,13 +16,13 @@ import math
 import pathlib
 import time as _time
 
+from ..core import run_checks
 from ..core.errors import STATUS, RunExistsError, SphError, UnstableError, make_error
 from ..core.history import History
+from ..core.snapshots import SnapshotSeries, snapshot_name
+from . import summary as _summary
 from .progress import Progress, ProgressSettings, StopOnInterrupt
 from .run_folder import remove_run, run_files, supersede
-from ..core.snapshots import SnapshotSeries, snapshot_name
-from ..core import run_checks
-from . import summary as _summary
 
 CHUNK_SECONDS = 0.2
 HISTORY_ROWS = 300

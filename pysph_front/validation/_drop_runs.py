@@ -12,9 +12,9 @@ import time
 import numpy as np
 
 from .. import analysis
-from ..run.load import load_case
 from ..core.errors import SphError
 from ..core.tables import binodal
+from ..run.load import load_case
 from ._format import figure, g, pct  # noqa: F401  (re-exported to the modules)
 
 

@@ -43,10 +43,10 @@ import numpy as np
 
 from .. import analysis
 from ..analysis import collision as ac
-from ..run.load import load_case
 from ..core.errors import SphError
-from ..run.simulation import Simulation
 from ..core.tables import kernel_info
+from ..run.load import load_case
+from ..run.simulation import Simulation
 from . import CLAIM, LAW, MEASURED, Result, Row, judged
 from ._collision_drops import (COLLISION_KEY, RELAX_TAU, RESULT_FILE, SIGMA_2D_COLLISION,  # noqa: F401
                                case_spec, relaxing_simulation)
