@@ -29,6 +29,7 @@ python_tests = {
   'plots': 'test_plots.py',                # issue 11: plot sets with the analytic answers, movie
   'import_layers': 'test_import_layers.py', # issue 12: no import loop, layers import downward
   'readme_python': 'test_readme_python.py', # issue 12: the README's Python examples run as written
+  'keys': 'test_keys.py',                  # issue 12: key tables without a simulation
 }
 slow_python_tests = {
   'drop2d_default': 'test_slow_drop2d.py',
