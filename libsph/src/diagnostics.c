@@ -4,6 +4,7 @@
  */
 #include <math.h>
 #include <string.h>
+#include "domain/backend.h"
 #include "sim.h"
 
 SPH_API int sph_diagnostics(const sph_sim *sim, sph_diag *out)
@@ -45,7 +46,22 @@ SPH_API int sph_diagnostics(const sph_sim *sim, sph_diag *out)
             umax2 = u2;
         nnb += pa->nnb[i];
     }
-    double n = (double)sim->n_owned;
+    /* the sums and the maximum over the whole domain */
+    double sums[] = {out->momentum[0], out->momentum[1], out->momentum[2],
+                     out->angular_momentum[0], out->angular_momentum[1],
+                     out->angular_momentum[2], out->kinetic, out->internal,
+                     out->mean_temperature, nnb, (double)sim->n_owned};
+    sim->backend->reduce(sim, sums, (int)(sizeof sums / sizeof sums[0]), REDUCE_SUM);
+    sim->backend->reduce(sim, &umax2, 1, REDUCE_MAX);
+    for (int d = 0; d < 3; d++) {
+        out->momentum[d] = sums[d];
+        out->angular_momentum[d] = sums[3 + d];
+    }
+    out->kinetic = sums[6];
+    out->internal = sums[7];
+    out->mean_temperature = sums[8];
+    nnb = sums[9];
+    double n = sums[10];
     out->total = out->kinetic + out->internal;
     out->mean_temperature /= n;
     out->max_speed = sqrt(umax2);

@@ -11,7 +11,7 @@
 #include <math.h>
 #include <string.h>
 #include "eos/eos_registry.h"
-#include "parallel.h"
+#include "domain/backend.h"
 #include "sim.h"
 
 static const double *temperature_density_array(const sph_sim *sim)
@@ -44,26 +44,40 @@ static int eos_chunk(const sph_sim *sim, eos_call what, size_t i0, size_t n)
     return 1;
 }
 
+typedef struct eos_job {
+    const sph_sim *sim;
+    eos_call what;
+    int failed[SPH_MAX_THREADS];
+} eos_job;
+
+/* Thread t's contiguous share of the owned particles. */
+static void eos_share(void *ctx, int t, int nt)
+{
+    eos_job *job = ctx;
+    const size_t n = job->sim->n_owned;
+    size_t i0 = n * (size_t)t / (size_t)nt, i1 = n * (size_t)(t + 1) / (size_t)nt;
+    job->failed[t] = eos_chunk(job->sim, job->what, i0, i1 - i0) != 0;
+}
+
 /* One EOS array function on every owned particle: a built-in table in one
  * contiguous chunk per thread (each particle's result is the same whatever
- * the chunking), a user table in one call. */
+ * the chunking), a user table in one call (in the calling thread). */
 static int eos_call_owned(sph_sim *sim, eos_call what)
 {
     const size_t n = sim->n_owned;
-    const int nt = eos_is_builtin(sim->eos) ? loop_threads(sim, n) : 1;
+    const int nt = eos_is_builtin(sim->eos) ? sim->backend->loop_threads(sim, n) : 1;
     int failed = 0;
     if (nt <= 1) {
         failed = eos_chunk(sim, what, 0, n) != 0;
     } else {
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(| : failed)
-        for (int t = 0; t < nt; t++) {
-            size_t i0 = n * (size_t)t / (size_t)nt, i1 = n * (size_t)(t + 1) / (size_t)nt;
-            failed |= eos_chunk(sim, what, i0, i1 - i0) != 0;
-        }
-#endif
+        eos_job job;
+        job.sim = sim;
+        job.what = what;
+        sim->backend->run_threads(sim, nt, eos_share, &job);
+        for (int t = 0; t < nt; t++)
+            failed |= job.failed[t];
     }
-    if (failed)
+    if (backend_any(sim, failed))
         return sim_fail(sim, SPH_ERR_CALLBACK, "EOS '%s': %s function failed at step %ld (time %g)",
                         sim->eos->name, eos_call_names[what], sim->step, sim->time);
     return SPH_OK;
@@ -80,10 +94,10 @@ int eos_update(sph_sim *sim)
      * (SPH_ERR_UNSTABLE naming step, particle and quantity) before the
      * pressure function fails on it as a bad input */
     int bad = 0;
-    PARALLEL_FOR_REDUCE(sim, n, reduction(| : bad))
+    BACKEND_FOR_REDUCE(sim, n, reduction(| : bad))
     for (size_t i = 0; i < n; i++)
         bad |= !(pa->T[i] > 0.0 && pa->T[i] < HUGE_VAL);
-    if (bad)
+    if (backend_any(sim, bad))
         return state_check(sim, 1);
     if ((rc = eos_call_owned(sim, EOS_PRESSURE)))
         return rc;

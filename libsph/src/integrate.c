@@ -11,7 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "parallel.h"
+#include "domain/backend.h"
 #include "sim.h"
 
 double timestep_compute(const sph_sim *sim)
@@ -20,7 +20,7 @@ double timestep_compute(const sph_sim *sim)
     const sim_params *p = &sim->par;
     double h = p->h, cmax = 0.0, amax2 = 0.0, rho_min = HUGE_VAL;
     const size_t n = sim->n_owned;
-    PARALLEL_FOR_REDUCE(sim, n, reduction(max : cmax, amax2) reduction(min : rho_min))
+    BACKEND_FOR_REDUCE(sim, n, reduction(max : cmax, amax2) reduction(min : rho_min))
     for (size_t i = 0; i < n; i++) {
         double u2 = 0.0, a2 = 0.0;
         for (int d = 0; d < sim->dim; d++) {
@@ -32,6 +32,11 @@ double timestep_compute(const sph_sim *sim)
         if (a2 > amax2) amax2 = a2;
         if (pa->rho[i] < rho_min) rho_min = pa->rho[i];
     }
+    double maxima[2] = {cmax, amax2};
+    sim->backend->reduce(sim, maxima, 2, REDUCE_MAX);
+    sim->backend->reduce(sim, &rho_min, 1, REDUCE_MIN);
+    cmax = maxima[0];
+    amax2 = maxima[1];
     double dt = HUGE_VAL;
     if (cmax > 0) dt = fmin(dt, p->cfl * h / cmax);
     if (p->eta > 0) dt = fmin(dt, p->c_visc * rho_min * h * h / p->eta);
@@ -95,10 +100,17 @@ int state_check(sph_sim *sim, int check_T)
 {
     const size_t n = sim->n_owned;
     int bad = 0;
-    PARALLEL_FOR_REDUCE(sim, n, reduction(| : bad))
+    BACKEND_FOR_REDUCE(sim, n, reduction(| : bad))
     for (size_t i = 0; i < n; i++)
         bad |= particle_bad(sim, i, check_T);
-    return bad ? state_report(sim, check_T) : SPH_OK;
+    /* the report names this part's first failing particle (with MPI: none
+     * where only another part failed, which then stops with its own) */
+    if (!backend_any(sim, bad))
+        return SPH_OK;
+    int rc = bad ? state_report(sim, check_T) : SPH_OK;
+    return rc ? rc : sim_fail(sim, SPH_ERR_UNSTABLE, "step %ld (time %g): another part of the "
+                              "domain became unstable; the last good state (step %ld) is kept",
+                              sim->step + 1, sim->time, sim->backup.step);
 }
 
 /* Rates at the current (predicted) state, with the blow-up checks first so
@@ -124,7 +136,7 @@ static int leapfrog_step(sph_sim *sim, double dt)
     /* drift with the half-kicked velocity (plus the XSPH correction, zero
      * when off); rates at x^{n+1} see v, e, rho predicted to the full step
      * with the old rates */
-    PARALLEL_FOR(sim, n)
+    BACKEND_FOR(sim, n)
     for (size_t i = 0; i < n; i++) {
         for (int d = 0; d < dim; d++) {
             pa->x[d][i] = b->x[d][i] + dt * (b->v[d][i] + half * b->a[d][i] + b->xs[d][i]);
@@ -138,7 +150,7 @@ static int leapfrog_step(sph_sim *sim, double dt)
     if (rc)
         return rc;
     /* second kick: the average of old and new rates */
-    PARALLEL_FOR(sim, n)
+    BACKEND_FOR(sim, n)
     for (size_t i = 0; i < n; i++) {
         for (int d = 0; d < dim; d++)
             pa->v[d][i] = b->v[d][i] + half * (b->a[d][i] + pa->a[d][i]);
@@ -158,7 +170,7 @@ static void advance_from_start(sph_sim *sim, double dt)
     /* x uses v (the rate of x) at the evaluation point, which the caller
      * left in pa->v: copy it before overwriting */
     const int dim = sim->dim;
-    PARALLEL_FOR(sim, n)
+    BACKEND_FOR(sim, n)
     for (size_t i = 0; i < n; i++) {
         for (int d = 0; d < dim; d++) {
             double vmid = pa->v[d][i] + pa->xs[d][i];
@@ -181,7 +193,7 @@ static int midpoint_step(sph_sim *sim, double dt)
     const int cont = sim->opt.density == DENSITY_CONTINUITY;
     const double half = 0.5 * dt;
     const int dim = sim->dim;
-    PARALLEL_FOR(sim, n)
+    BACKEND_FOR(sim, n)
     for (size_t i = 0; i < n; i++) {
         for (int d = 0; d < dim; d++) {
             pa->x[d][i] = b->x[d][i] + half * (b->v[d][i] + b->xs[d][i]);
@@ -213,14 +225,15 @@ static int thermostat_apply(sph_sim *sim)
         for (size_t i = 0; i < n; i++)
             pa->T[i] = p->thermostat_T;
     } else {
-        double mean = 0.0;
+        double sum[2] = {0.0, (double)n}; /* sum of T, particles */
         for (size_t i = 0; i < n; i++)
-            mean += pa->T[i];
-        mean /= (double)n;
+            sum[0] += pa->T[i];
+        sim->backend->reduce(sim, sum, 2, REDUCE_SUM);
+        double mean = sum[0] / sum[1];
         double lambda = p->thermostat_T / mean;
         if (p->thermostat_tau > 0)
             lambda = 1.0 + (lambda - 1.0) * fmin(1.0, (double)every * sim->dt / p->thermostat_tau);
-        PARALLEL_FOR(sim, n)
+        BACKEND_FOR(sim, n)
         for (size_t i = 0; i < n; i++)
             pa->T[i] *= lambda;
     }

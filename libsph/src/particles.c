@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "base/static_assert.h"
-#include "parallel.h"
+#include "domain/backend.h"
 #include "sim.h"
 
 /* Every double array of particle_arrays, as (member, pointers in it): the
@@ -153,7 +153,7 @@ int backup_save(sph_sim *sim)
     state_arrays(&sim->pa, src);
     for (int k = 0; k < na; k++)
         to[k] = *dst[k];
-    parallel_copy(sim, to, src, na, n);
+    backend_copy(sim, to, src, na, n);
     memcpy(sim->backup.id, sim->pa.id, n * sizeof(int64_t));
     sim->backup.time = sim->time;
     sim->backup.dt = sim->dt;
@@ -170,7 +170,7 @@ void backup_restore(sph_sim *sim)
     state_arrays(&sim->pa, dst);
     for (int k = 0; k < na; k++)
         from[k] = *src[k];
-    parallel_copy(sim, dst, from, na, n);
+    backend_copy(sim, dst, from, na, n);
     memcpy(sim->pa.id, sim->backup.id, n * sizeof(int64_t));
     sim->time = sim->backup.time;
     sim->dt = sim->backup.dt;
@@ -189,10 +189,10 @@ int particles_permute(sph_sim *sim, const size_t *perm)
     for (size_t r = 0; r < N_ROWS; r++)
         for (int k = 0; k < double_arrays[r].count; k++) {
             double *a = *array_slot(&sim->pa, r, k);
-            PARALLEL_FOR(sim, n)
+            BACKEND_FOR(sim, n)
             for (size_t i = 0; i < n; i++)
                 scratch[i] = a[perm[i]];
-            parallel_copy(sim, &a, &scratch, 1, n);
+            backend_copy(sim, &a, &scratch, 1, n);
         }
     int64_t *ids = sim->backup.id;
     for (size_t i = 0; i < n; i++)

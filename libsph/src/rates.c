@@ -15,7 +15,7 @@
  * what the next pass reads of a partner.
  */
 #include <math.h>
-#include "parallel.h"
+#include "domain/backend.h"
 #include "physics/passes.h"
 #include "sim.h"
 
@@ -23,13 +23,13 @@
 static int neighbours_update(sph_sim *sim)
 {
     char err[256];
-    int rc = halos_build(sim);
+    int rc = sim->backend->halo_build(sim);
     if (rc)
         return rc;
     if (sim->n_total > UINT32_MAX) /* pair lists hold 32-bit indices */
         return sim_fail(sim, SPH_ERR_DOMAIN, "%zu particles with halos exceed 2^32 - 1",
                         sim->n_total);
-    sim->grid.threads = loop_threads(sim, sim->n_total);
+    sim->grid.threads = sim->backend->loop_threads(sim, sim->n_total);
     rc = grid_build(&sim->grid, sim->dim, sim->n_total, sim->pa.x, sim_interaction_radius(sim),
                     err, sizeof err);
     if (rc == SPH_ERR_NOMEM)
@@ -89,14 +89,14 @@ int rates_compute(sph_sim *sim)
     if ((rc = list_status(sim, &c)))
         return rc;
     if (c.summation)
-        halos_copy(sim, pa->rho);
-    halos_copy(sim, pa->rhoH);
+        sim->backend->halo_copy(sim, pa->rho);
+    sim->backend->halo_copy(sim, pa->rhoH);
     /* summation density is only known now: check it before the EOS */
     if (c.summation && (rc = state_check(sim, 0)))
         return rc;
     if ((rc = eos_update(sim)))
         return rc;
-    halos_copy(sim, pa->T);
+    sim->backend->halo_copy(sim, pa->T);
 
     passes_gradient(sim, &c);
     passes_finish(sim, &c);

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "domain/backend.h"
 #include "sim.h"
 #include "eos/eos_registry.h"
 #include "kernels/kernel_registry.h"
@@ -24,6 +25,7 @@ SPH_API int sph_sim_create(int dim, sph_sim **out)
     if (!sim)
         return SPH_ERR_NOMEM;
     *out = sim;
+    sim->backend = backend_cpu();
     sim->dim = (dim >= 1 && dim <= 3) ? dim : 1;
     sim->kernel = sph_kernel_find("hyperbolic");
     sim->eos = sph_eos_find("vdw");
@@ -200,10 +202,11 @@ static int prepare_artificial_stress(sph_sim *sim)
         return SPH_OK;
     double dx = sim->par.artificial_stress_dx;
     if (dx == 0.0) {
-        double vol = 0.0;
+        double sum[2] = {0.0, (double)sim->n_owned}; /* volume, particles */
         for (size_t i = 0; i < sim->n_owned; i++)
-            vol += sim->pa.m[i] / sim->pa.rho[i];
-        dx = pow(vol / (double)sim->n_owned, 1.0 / sim->dim);
+            sum[0] += sim->pa.m[i] / sim->pa.rho[i];
+        sim->backend->reduce(sim, sum, 2, REDUCE_SUM);
+        dx = pow(sum[0] / sum[1], 1.0 / sim->dim);
         sim->par.artificial_stress_dx = dx;
     }
     sim->as_wdx = kernel_sampled_w(&sim->wh, dx);

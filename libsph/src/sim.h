@@ -96,7 +96,11 @@ typedef struct state_backup {
     long step;
 } state_backup;
 
+/* The backend's table of functions (domain/backend.h). */
+typedef struct backend_ops backend_ops;
+
 struct sph_sim {
+    const backend_ops *backend;
     int dim;
     int failed;                  /* created/read with an error: unusable    */
     int initialised;
@@ -167,8 +171,6 @@ int backup_save(sph_sim *sim);
 /* Accumulation copies of nfields arrays for nthreads - 1 extra threads. */
 int thread_buffers_reserve(sph_sim *sim, int nthreads, int nfields);
 void thread_buffers_free(sph_sim *sim);
-/* The thread count passes use (1 without OpenMP). */
-int sim_thread_count(const sph_sim *sim);
 void backup_restore(sph_sim *sim);
 void backup_free(state_backup *b);
 
@@ -191,10 +193,6 @@ int eos_energy_from_temperature(sph_sim *sim);
  * sph_init that the snapshot reader shares (sim.c). */
 int sim_prepare(sph_sim *sim);
 
-/* ---- halos (halos.c) ---- */
-int halos_build(sph_sim *sim);       /* wrap owned into box, make images  */
-/* Copy one per-particle array from owners into halos. */
-void halos_copy(sph_sim *sim, double *arr);
 
 /* ---- integration (integrate.c) ---- */
 int integrate_step(sph_sim *sim);

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <gsl/gsl_rng.h>
 #include "check.h"
+#include "domain/halos.h"
 #include "sim.h"
 
 typedef struct pair_count {

@@ -17,19 +17,16 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "parallel.h"
+#include "domain/backend.h"
 #include "physics/passes.h"
 #include "physics/terms.h"
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 /* Threads for one rate evaluation: at least SPH_MIN_PARTICLES_PER_THREAD
  * particles and a few cells per thread, since below that the fork and the
  * barriers cost more than they gain (and on a loaded machine, much more). */
 static int pass_threads(sph_sim *sim)
 {
-    int nt = sim_thread_count(sim);
+    int nt = sim->backend->thread_count(sim);
     if ((size_t)nt * SPH_MIN_PARTICLES_PER_THREAD > sim->n_total)
         nt = (int)(sim->n_total / SPH_MIN_PARTICLES_PER_THREAD);
     if (nt > 1 && sim->grid.ncells < (size_t)(4 * nt))
@@ -470,6 +467,64 @@ static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, si
     }
 }
 
+/* A pass on nt threads: each thread a contiguous block of cells (a fixed
+ * partition), summing into the shared arrays (thread 0) or its private
+ * copies (the others), which are then added in thread order. */
+typedef struct pass_job {
+    sph_sim *sim;
+    pass_ctx *c;
+    pass_kind kind;
+    int nf;
+    double **fields[PASS_MAX_FIELDS];
+    double min_r2[SPH_MAX_THREADS];
+    size_t min_i[SPH_MAX_THREADS], min_j[SPH_MAX_THREADS];
+    int list_failed[SPH_MAX_THREADS];
+} pass_job;
+
+static void pass_share(void *ctx, int t, int nt)
+{
+    pass_job *job = ctx;
+    sph_sim *sim = job->sim;
+    const neighbour_grid *g = &sim->grid;
+    const size_t no = sim->n_owned;
+    pass_ctx lc = *job->c;
+    lc.list = &sim->pairs[t];
+    lc.far = &sim->pairs_far[t];
+    if (t > 0) {
+        double **mine[PASS_MAX_FIELDS];
+        pass_fields(&lc, job->kind, &lc.o, mine);
+        for (int k = 0; k < job->nf; k++) {
+            *mine[k] = sim->thread_buf[t - 1] + (size_t)k * no;
+            memset(*mine[k], 0, no * sizeof(double));
+        }
+    }
+    size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
+    size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
+    if (job->kind == PASS_DENSITY)
+        lc.list->n = lc.far->n = 0;
+    if (c0 < c1)
+        serial_pass(g, &lc, job->kind, c0, c1);
+    job->min_r2[t] = lc.min_r2;
+    job->min_i[t] = lc.min_i;
+    job->min_j[t] = lc.min_j;
+    job->list_failed[t] = lc.list_failed;
+}
+
+/* The copies into the shared arrays, in thread order, in parallel over
+ * particles (a block of particles per thread). */
+static void pass_reduce_share(void *ctx, int t, int nt)
+{
+    pass_job *job = ctx;
+    const sph_sim *sim = job->sim;
+    const size_t no = sim->n_owned;
+    const int npass = job->c->nt;
+    size_t i0 = no * (size_t)t / (size_t)nt, i1 = no * (size_t)(t + 1) / (size_t)nt;
+    for (size_t i = i0; i < i1; i++)
+        for (int tt = 1; tt < npass; tt++)
+            for (int k = 0; k < job->nf; k++)
+                (*job->fields[k])[i] += sim->thread_buf[tt - 1][(size_t)k * no + i];
+}
+
 static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
 {
     const neighbour_grid *g = &sim->grid;
@@ -480,57 +535,23 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
         serial_pass(g, c, kind, 0, g->ncells);
         return;
     }
-#ifdef _OPENMP
-    double **fields[PASS_MAX_FIELDS];
-    int nf = pass_fields(c, kind, &c->o, fields);
+    pass_job job;
+    job.sim = sim;
+    job.c = c;
+    job.kind = kind;
+    job.nf = pass_fields(c, kind, &c->o, job.fields);
     if (c->fields_overflow)
         return;
-    const size_t no = sim->n_owned;
-    double min_r2[SPH_MAX_THREADS];
-    size_t min_i[SPH_MAX_THREADS], min_j[SPH_MAX_THREADS];
-#pragma omp parallel num_threads(nt)
-    {
-        int t = omp_get_thread_num();
-        pass_ctx lc = *c;
-        lc.list = &sim->pairs[t];
-        lc.far = &sim->pairs_far[t];
-        if (t > 0) {
-            double **mine[PASS_MAX_FIELDS];
-            pass_fields(&lc, kind, &lc.o, mine);
-            for (int k = 0; k < nf; k++) {
-                *mine[k] = sim->thread_buf[t - 1] + (size_t)k * no;
-                memset(*mine[k], 0, no * sizeof(double));
-            }
+    sim->backend->run_threads(sim, nt, pass_share, &job);
+    sim->backend->run_threads(sim, nt, pass_reduce_share, &job);
+    for (int t = 0; t < nt; t++) {
+        if (job.min_r2[t] < c->min_r2) {
+            c->min_r2 = job.min_r2[t];
+            c->min_i = job.min_i[t];
+            c->min_j = job.min_j[t];
         }
-        /* contiguous blocks of cells per thread: a fixed partition */
-        size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
-        size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
-        if (kind == PASS_DENSITY)
-            lc.list->n = lc.far->n = 0;
-        if (c0 < c1)
-            serial_pass(g, &lc, kind, c0, c1);
-        min_r2[t] = lc.min_r2;
-        min_i[t] = lc.min_i;
-        min_j[t] = lc.min_j;
-        if (lc.list_failed) {
-#pragma omp atomic write
-            c->list_failed = 1;
-        }
-#pragma omp barrier
-        /* reduce in thread order, in parallel over particles */
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < no; i++)
-            for (int tt = 1; tt < nt; tt++)
-                for (int k = 0; k < nf; k++)
-                    (*fields[k])[i] += sim->thread_buf[tt - 1][(size_t)k * no + i];
+        c->list_failed |= job.list_failed[t];
     }
-    for (int t = 0; t < nt; t++)
-        if (min_r2[t] < c->min_r2) {
-            c->min_r2 = min_r2[t];
-            c->min_i = min_i[t];
-            c->min_j = min_j[t];
-        }
-#endif
 }
 
 /* ---- the passes and the per-particle steps between them ------------------- */
@@ -564,19 +585,22 @@ void passes_density(sph_sim *sim, pass_ctx *c, int force_summation)
         for (int k = 0; k < n; k++)
             zero[nz++] = *f[k];
     }
-    parallel_zero(sim, zero, nz, no);
+    backend_zero(sim, zero, nz, no);
     double w0h = kernel_sampled_w(&sim->wh, 0.0), w0H = kernel_sampled_w(&sim->wH, 0.0);
-    PARALLEL_FOR(sim, no)
+    BACKEND_FOR(sim, no)
     for (size_t i = 0; i < no; i++) {
         pa->nnb[i] = 0.0;
         DENSITY_TERMS(CALL_DENSITY_INIT)
     }
     run_pass(sim, c, PASS_DENSITY);
-    PARALLEL_FOR(sim, no)
+    BACKEND_FOR(sim, no)
     for (size_t i = 0; i < no; i++) {
         DENSITY_RESULT_TERMS(CALL_RESULT)
     }
-    sim->min_pair_distance = sqrt(c->min_r2);
+    /* the closest pair of the whole domain (its ids: this part's pair) */
+    double min_r2 = c->min_r2;
+    sim->backend->reduce(sim, &min_r2, 1, REDUCE_MIN);
+    sim->min_pair_distance = sqrt(min_r2);
     if (isfinite(c->min_r2)) {
         sim->min_pair_id[0] = pa->id[c->min_i];
         sim->min_pair_id[1] = pa->id[c->min_j];
@@ -594,7 +618,7 @@ void passes_gradient(sph_sim *sim, pass_ctx *c)
     int nf = pass_fields(c, PASS_GRADIENT, &c->o, f);
     for (int k = 0; k < nf; k++)
         zero[k] = *f[k];
-    parallel_zero(sim, zero, nf, sim->n_owned);
+    backend_zero(sim, zero, nf, sim->n_owned);
     run_pass(sim, c, PASS_GRADIENT);
 }
 
@@ -606,7 +630,7 @@ void passes_finish(sph_sim *sim, const pass_ctx *c)
     particle_arrays *pa = &sim->pa;
     const int dim = sim->dim;
     const size_t no = sim->n_owned;
-    PARALLEL_FOR(sim, no)
+    BACKEND_FOR(sim, no)
     for (size_t i = 0; i < no; i++) {
         double inv_r2 = 1.0 / (pa->rho[i] * pa->rho[i]);
         FINISH_TERMS(CALL_FINISH)
@@ -623,7 +647,7 @@ void passes_copy_partner_data(sph_sim *sim, const pass_ctx *c)
     int n = 0;
     HALO_TERMS(PUSH_HALO)
     for (int k = 0; k < n; k++)
-        halos_copy(sim, h[k]);
+        sim->backend->halo_copy(sim, h[k]);
 }
 
 void passes_force(sph_sim *sim, pass_ctx *c)
@@ -632,6 +656,6 @@ void passes_force(sph_sim *sim, pass_ctx *c)
     int nf = pass_fields(c, PASS_FORCE, &c->o, f);
     for (int k = 0; k < nf; k++)
         zero[k] = *f[k];
-    parallel_zero(sim, zero, nf, sim->n_owned);
+    backend_zero(sim, zero, nf, sim->n_owned);
     run_pass(sim, c, PASS_FORCE);
 }

@@ -10,7 +10,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
-#include "sim.h"
+#include "domain/halos.h"
 
 static int halo_reserve(sph_sim *sim, size_t nhalo)
 {
