@@ -48,6 +48,7 @@ from ..core.tables import kernel_info
 from ..run.load import load_case
 from ..run.simulation import Simulation
 from . import CLAIM, LAW, MEASURED, Result, Row, judged
+# shared with the other of collision / laplace, and read as this module's names
 from ._collision_drops import (COLLISION_KEY, RELAX_TAU, RESULT_FILE, SIGMA_2D_COLLISION,  # noqa: F401
                                case_spec, relaxing_simulation)
 

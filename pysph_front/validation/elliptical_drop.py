@@ -27,6 +27,8 @@ finest run now), labelled so in the report.
 """
 import numpy as np
 
+# the exact answer is analysis' (the plot set and `sph run` use it too); its
+# names are this validation's as well (noqa: they are read as V.name)
 from ..analysis.elliptical_drop import exact_axes, measure, semi_major  # noqa: F401
 from ..core import tables
 from . import LAW, REGRESSION, Result, Row, judged

@@ -33,6 +33,8 @@ convergence runs the validation repeats; the figure shows them).
 """
 import numpy as np
 
+# the exact answer is analysis' (the plot set and `sph run` use it too); its
+# names are this validation's as well (noqa: they are read as V.name)
 from ..analysis.heat_diffusion import CHI, S0, exact_gaussian, exact_step, measure  # noqa: F401
 from . import LAW, REGRESSION, Result, Row, judged
 from ._analytic import figure, g, pct, run

@@ -39,6 +39,7 @@ import numpy as np
 from ..analysis import surface as asf
 from ..core.errors import SphError
 from . import CLAIM, FAIL, LAW, MEASURED, Result, Row, judged
+# shared with the other of collision / laplace, and read as this module's names
 from ._collision_drops import (COLLISION_CASE, COLLISION_KEY, RELAX_TAU, RESULT_FILE,  # noqa: F401
                                SIGMA_2D_COLLISION, case_spec, relaxing_simulation)
 from ._surface import figure, formed_drop, g, pm, run_cached, sample_static

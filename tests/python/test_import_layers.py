@@ -16,7 +16,6 @@ case_build) ran through such deferred imports.  A computed import
 subpackage, where the layer holds by construction.
 """
 import ast
-import pathlib
 import re
 
 import pytest
