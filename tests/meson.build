@@ -42,6 +42,15 @@ test('threads_mixed', executable('test_threads_mixed', 'c/test_threads_mixed.c',
 test('limits_1e7', limits_exe, args: ['many', '1e7', '1'], suite: 'slow', timeout: 1200,
      is_parallel: false)
 
+# The layers of libsph/src (tools/check_layers.py): each file includes, and
+# each object file calls, only its own folder and the layers below it; no
+# cycle of includes or calls.
+test('layers', python,
+     args: [files('../tools/check_layers.py'), meson.project_source_root() / 'libsph' / 'src',
+            '--objects', meson.project_build_root() / 'libsph' /
+              ('libsph.so.' + meson.project_version() + '.p')],
+     depends: libsph, suite: 'c', timeout: 60)
+
 # Long physics runs: meson test --suite slow
 slow_c_tests = {
   'drop2d_formation': 'c/test_drop2d_formation.c',

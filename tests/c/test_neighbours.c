@@ -9,7 +9,9 @@
 #include <gsl/gsl_rng.h>
 #include "check.h"
 #include "domain/halos.h"
-#include "sim.h"
+#include "core/params.h"
+#include "core/prepare.h"
+#include "core/sim.h"
 
 typedef struct pair_count {
     size_t n_owned;

@@ -26,7 +26,7 @@
 #define SPH_BACKEND_H
 
 #include <stddef.h>
-#include "sim.h"
+#include "core/sim.h"
 
 typedef enum reduce_op { REDUCE_SUM, REDUCE_MIN, REDUCE_MAX } reduce_op;
 

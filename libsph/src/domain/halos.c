@@ -11,6 +11,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include "domain/halos.h"
+#include "core/errors.h"
+#include "core/params.h"
+#include "domain/particles.h"
 
 static int halo_reserve(sph_sim *sim, size_t nhalo)
 {

@@ -5,7 +5,7 @@
 #ifndef SPH_HALOS_H
 #define SPH_HALOS_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* Wrap owned particles into the box, make the images within one
  * interaction radius of a periodic face, and copy the owners' state into

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "eos/eos_registry.h"
-#include "message.h"
+#include "base/message.h"
 
 #define EOS_USER_MAX 64
 

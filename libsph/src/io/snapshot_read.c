@@ -15,8 +15,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "sim.h"
-#include "io/hdf5_util.h"
+#include "core/errors.h"
+#include "core/params.h"
+#include "core/prepare.h"
+#include "core/sim.h"
+#include "domain/particles.h"
+#include "domain/state_check.h"
+#include "physics/eos_update.h"
+#include "base/hdf5_util.h"
 
 typedef struct reader {
     const char *path;

@@ -1,7 +1,7 @@
 /*
  * snapshot_write.c - sph_write_snapshot: one HDF5 file per output.
  *
- * Layout (format_version 1; the names are in io/hdf5_util.h, and the reader
+ * Layout (format_version 1; the names are in base/hdf5_util.h, and the reader
  * in snapshot_read.c is the other half of this contract):
  *
  *   /Header             attributes libsph_version (string), format_version,
@@ -38,8 +38,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-#include "sim.h"
-#include "io/hdf5_util.h"
+#include "api/fields.h"
+#include "core/errors.h"
+#include "core/sim.h"
+#include "base/hdf5_util.h"
 
 typedef struct writer {
     const sph_sim *sim;

@@ -29,8 +29,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-#include "sim.h"
-#include "io/hdf5_util.h"
+#include "base/hdf5_util.h"
+#include "core/sim.h"
 
 typedef struct xdmf_ctx {
     char *err;

@@ -36,7 +36,7 @@
 #include "sph/sph.h"
 #include "sph/sph_plugin.h"
 #include "kernels/kernel_registry.h"
-#include "message.h"
+#include "base/message.h"
 
 #define PI 3.14159265358979323846
 

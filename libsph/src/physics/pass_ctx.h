@@ -14,7 +14,7 @@
 #define SPH_PASS_CTX_H
 
 #include <stddef.h>
-#include "sim.h"
+#include "core/sim.h"
 
 /* The pair bodies must be inlined into the pair loops (docs/architecture.md,
  * conventions); -O2 alone declines for bodies this size. */

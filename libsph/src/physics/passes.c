@@ -1,5 +1,5 @@
 /*
- * passes.c - the pass engine (docs/method.md, sections 2-5 for the terms):
+ * passes.c - the pass engine (docs/method.md §2-4 and §9 for the terms):
  *
  *   density pass:  scans the cells; every pair closer than the longest
  *                  interaction radius is recorded (near: r < r_h; far:
@@ -20,6 +20,7 @@
 #include "domain/backend.h"
 #include "physics/passes.h"
 #include "physics/terms.h"
+#include "domain/particles.h"
 
 /* Threads for one rate evaluation: at least SPH_MIN_PARTICLES_PER_THREAD
  * particles and a few cells per thread, since below that the fork and the

@@ -1,8 +1,7 @@
 /*
  * artificial_conductivity.h - Price (2008): de_a += sum m_b alpha_u v_sig
  * (e_a - e_b) / rhobar dW/dr with v_sig = sqrt(|p_a - p_b| / rhobar) (p the
- * total pressure); antisymmetric, so it conserves energy (docs/method.md,
- * section 5).
+ * total pressure); antisymmetric, so it conserves energy (docs/method.md §9.2).
  */
 #ifndef SPH_TERM_ARTIFICIAL_CONDUCTIVITY_H
 #define SPH_TERM_ARTIFICIAL_CONDUCTIVITY_H

@@ -1,7 +1,7 @@
 /*
  * artificial_stress.h - Monaghan's (2000) remedy for the tensile
  * instability: R = eps |p|/rho^2 where the total pressure is negative, and
- * the flux term -(R_a + R_b) (W/W(dx))^n g (docs/method.md, section 5).
+ * the flux term -(R_a + R_b) (W/W(dx))^n g (docs/method.md §5.4).
  */
 #ifndef SPH_TERM_ARTIFICIAL_STRESS_H
 #define SPH_TERM_ARTIFICIAL_STRESS_H

@@ -2,7 +2,7 @@
  * artificial_viscosity.h - Monaghan (1992): Pi_ab = (-alpha cbar mu +
  * beta mu^2) / rhobar for approaching pairs, mu = h u_ab . r_ab /
  * (r^2 + 0.01 h^2), acting like an extra pressure Pi/2 on both
- * (docs/method.md, section 5).
+ * (docs/method.md §9.1).
  */
 #ifndef SPH_TERM_ARTIFICIAL_VISCOSITY_H
 #define SPH_TERM_ARTIFICIAL_VISCOSITY_H

@@ -1,6 +1,6 @@
 /*
  * cohesion.h - the cohesive (long-range) pressure with the second smoothing
- * length H (Nugent & Posch; docs/method.md, section 3): its density
+ * length H (Nugent & Posch; docs/method.md §3.2): its density
  * rhoH = sum m W(r, H) in the density pass, the factor p_coh/rhoH^2 per
  * particle, and the force -(pcr_a + pcr_b) grad W_H with its work in the
  * force pass, over the near pairs and the far ones (r_h <= r < r_H).

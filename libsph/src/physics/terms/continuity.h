@@ -1,6 +1,6 @@
 /*
  * continuity.h - the continuity equation, drho_a/dt = sum_b m_b u_ab . g
- * (docs/method.md, section 2): a pair term of the gradient pass, or of the
+ * (docs/method.md §2.1): a pair term of the gradient pass, or of the
  * density pass when no other term needs the gradient pass.
  */
 #ifndef SPH_TERM_CONTINUITY_H

@@ -2,7 +2,7 @@
  * heat_single_step.h - heat conduction in one pass (Cleary & Monaghan
  * 1999): de_a += sum m_b 2 kappa (T_a - T_b) r_ab . g / ((r^2 + eps h^2)
  * rho_a rho_b), where 4 k_a k_b / (k_a + k_b) = 2 kappa for a uniform
- * kappa and r_ab . g = f r^2 (docs/method.md, section 5).
+ * kappa and r_ab . g = f r^2 (docs/method.md §4.1).
  */
 #ifndef SPH_TERM_HEAT_SINGLE_STEP_H
 #define SPH_TERM_HEAT_SINGLE_STEP_H

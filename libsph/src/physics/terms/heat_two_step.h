@@ -1,6 +1,5 @@
 /*
- * heat_two_step.h - heat conduction in two passes (docs/method.md,
- * section 5): the flux q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g in the
+ * heat_two_step.h - heat conduction in two passes (docs/method.md §4.2): the flux q_a = -kappa sum (m_b/rho_b)(T_b - T_a) g in the
  * gradient pass, q/rho^2 per particle, and de_a -= sum m_b
  * (q_a/rho_a^2 + q_b/rho_b^2) . g in the force pass.
  */

@@ -1,7 +1,7 @@
 /*
  * pressure.h - the inviscid momentum flux (eta = zeta = 0): the stress is
  * -p I, so one scalar -p/rho^2 per particle replaces the tensor and the
- * pair flux is (pr2_a + pr2_b) g (docs/method.md, section 4).
+ * pair flux is (pr2_a + pr2_b) g (docs/method.md §2.3).
  */
 #ifndef SPH_TERM_PRESSURE_H
 #define SPH_TERM_PRESSURE_H

@@ -1,7 +1,7 @@
 /*
  * summation_density.h - density by summation, rho_a = sum_b m_b W_ab
  * (self term included), or normalised by sum_b (m_b/rho_b) W_ab
- * (docs/method.md, section 2): a term of the density pass that replaces
+ * (docs/method.md §2.1): a term of the density pass that replaces
  * the continuity equation.
  */
 #ifndef SPH_TERM_SUMMATION_DENSITY_H

@@ -1,7 +1,6 @@
 /*
  * viscous_stress.h - the Newtonian stress S = -p I + eta (G + G^T) +
- * (zeta - 2 eta / d) tr(G) I with the velocity gradient G (docs/method.md,
- * section 4): G in the gradient pass, S/rho^2 per particle, the momentum
+ * (zeta - 2 eta / d) tr(G) I with the velocity gradient G (docs/method.md §2.2): G in the gradient pass, S/rho^2 per particle, the momentum
  * flux (S_a/rho_a^2 + S_b/rho_b^2) . g in the force pass.
  */
 #ifndef SPH_TERM_VISCOUS_STRESS_H

@@ -1,7 +1,7 @@
 /*
  * xsph.h - XSPH (Monaghan 1989): particles drift with u + xs, the
  * correction xs_a = eps sum_b m_b / rhobar_ab (u_b - u_a) W_ab of the near
- * pairs (docs/method.md, section 5).  A pair term of the gradient pass, or
+ * pairs (docs/method.md §9.3).  A pair term of the gradient pass, or
  * of the density pass when the gradient pass is skipped.
  */
 #ifndef SPH_TERM_XSPH_H

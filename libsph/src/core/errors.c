@@ -4,8 +4,8 @@
  */
 #include <stdarg.h>
 #include <stdio.h>
-#include "message.h"
-#include "sim.h"
+#include "core/errors.h"
+#include "core/sim.h"
 
 SPH_API int sph_version_number(void) { return SPH_VERSION_NUMBER; }
 
@@ -75,14 +75,4 @@ int sim_check_usable(const sph_sim *sim)
     if (sim->failed)
         return SPH_ERR_STATE; /* keep the message that explains the failure */
     return SPH_OK;
-}
-
-void message_set(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || errlen == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
 }

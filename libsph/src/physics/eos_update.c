@@ -12,7 +12,10 @@
 #include <string.h>
 #include "eos/eos_registry.h"
 #include "domain/backend.h"
-#include "sim.h"
+#include "core/errors.h"
+#include "core/sim.h"
+#include "domain/state_check.h"
+#include "physics/eos_update.h"
 
 static const double *temperature_density_array(const sph_sim *sim)
 {

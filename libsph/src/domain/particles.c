@@ -8,7 +8,9 @@
 #include <string.h>
 #include "base/static_assert.h"
 #include "domain/backend.h"
-#include "sim.h"
+#include "core/errors.h"
+#include "core/sim.h"
+#include "domain/particles.h"
 
 /* Every double array of particle_arrays, as (member, pointers in it): the
  * one list growth, freeing and the re-sort walk. */

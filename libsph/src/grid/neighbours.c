@@ -10,7 +10,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-#include "neighbours.h"
+#include "grid/neighbours.h"
 #include "sph/sph.h"
 
 /* The loops over particles below are split among g->threads OpenMP

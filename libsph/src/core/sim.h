@@ -15,8 +15,8 @@
 #include <stdint.h>
 #include "sph/sph.h"
 #include "sph/sph_plugin.h"
+#include "grid/neighbours.h"
 #include "kernels/kernel_sampled.h"
-#include "neighbours.h"
 
 #define SPH_ERRMSG_LEN 512
 #define SPH_MAX_THREADS 256
@@ -140,71 +140,5 @@ struct sph_sim {
 
     char errmsg[SPH_ERRMSG_LEN];
 };
-
-/* ---- errors (errors.c) ---- */
-/* Record a formatted message on sim and return code. */
-int sim_fail(sph_sim *sim, int code, const char *fmt, ...)
-#ifdef __GNUC__
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-void sim_clear_error(sph_sim *sim);
-/* Common entry checks: sim non-NULL and not a failed handle. */
-int sim_check_usable(const sph_sim *sim);
-
-/* ---- parameters (params.c) ---- */
-void params_set_defaults(sph_sim *sim);
-/* The longest interaction radius: kernel support x max(h, H), H only with
- * a cohesive EOS (H resolved: after params_finalise). */
-double sim_interaction_radius(const sph_sim *sim);
-/* Resolve defaults that depend on others (H = 2h) and validate the set as a
- * whole before init. */
-int params_finalise(sph_sim *sim);
-
-/* ---- particles (particles.c) ---- */
-int particles_reserve(sph_sim *sim, size_t cap);
-void particles_free(particle_arrays *pa);
-/* Permute owned particles into the order perm (perm[k] = old index of the
- * particle that goes to k).  Uses backup arrays as scratch. */
-int particles_permute(sph_sim *sim, const size_t *perm);
-int backup_save(sph_sim *sim);
-/* Accumulation copies of nfields arrays for nthreads - 1 extra threads. */
-int thread_buffers_reserve(sph_sim *sim, int nthreads, int nfields);
-void thread_buffers_free(sph_sim *sim);
-void backup_restore(sph_sim *sim);
-void backup_free(state_backup *b);
-
-/* ---- physics (rates.c) ---- */
-/* Build halos and grid, then compute every rate (a, drho, de) and derived
- * quantity of owned particles for the current state. */
-int rates_compute(sph_sim *sim);
-/* Halos, grid and the density pass only (rho by summation when
- * force_summation, else as the density option says; rhoH): sph_init. */
-int rates_density(sph_sim *sim, int force_summation);
-/* Re-sort owned particles into cell order for memory locality. */
-int rates_resort(sph_sim *sim);
-/* Derived per-particle thermodynamics of owned particles from rho, rhoH, e:
- * T, p, pc, cs.  (eos_update.c) */
-int eos_update(sph_sim *sim);
-/* e of owned particles from their T (init, thermostat, sph_set_field),
- * with the density the temperature_density option selects. */
-int eos_energy_from_temperature(sph_sim *sim);
-/* Resolve parameters and sample the kernels at h and H: the part of
- * sph_init that the snapshot reader shares (sim.c). */
-int sim_prepare(sph_sim *sim);
-
-
-/* ---- integration (integrate.c) ---- */
-int integrate_step(sph_sim *sim);
-double timestep_compute(const sph_sim *sim);
-/* Blow-up check of owned particles: non-finite x, v, rho, e, density at or
- * beyond the EOS limit, and (check_T) non-positive or non-finite T.
- * Returns SPH_ERR_UNSTABLE with a message naming step, particle id and
- * quantity. */
-int state_check(sph_sim *sim, int check_T);
-
-/* ---- snapshot helpers used by io/ ---- */
-/* The field value of owned particle i (component c). */
-double field_value(const sph_sim *sim, int field_index, size_t i, int comp);
 
 #endif

@@ -1,6 +1,6 @@
 /*
- * rates.c - every rate of change of the current state (docs/method.md,
- * sections 2-5): the driver of the pair passes.
+ * rates.c - every rate of change of the current state (docs/method.md
+ * §2-4, §9): the driver of the pair passes.
  *
  *   density pass:  rhoH (cohesive EOS), summation density if selected,
  *                  neighbour counts, the closest pair; records the pairs
@@ -17,7 +17,13 @@
 #include <math.h>
 #include "domain/backend.h"
 #include "physics/passes.h"
-#include "sim.h"
+#include "core/errors.h"
+#include "core/params.h"
+#include "core/sim.h"
+#include "domain/particles.h"
+#include "domain/state_check.h"
+#include "physics/eos_update.h"
+#include "physics/rates.h"
 
 /* Halos and the cell lists over owned + halo particles. */
 static int neighbours_update(sph_sim *sim)

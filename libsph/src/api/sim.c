@@ -6,7 +6,15 @@
 #include <stdlib.h>
 #include <string.h>
 #include "domain/backend.h"
-#include "sim.h"
+#include "core/errors.h"
+#include "core/params.h"
+#include "core/prepare.h"
+#include "core/sim.h"
+#include "domain/particles.h"
+#include "domain/state_check.h"
+#include "integration/integrate.h"
+#include "physics/eos_update.h"
+#include "physics/rates.h"
 #include "eos/eos_registry.h"
 #include "kernels/kernel_registry.h"
 
@@ -166,31 +174,6 @@ static int estimate_cv(sph_sim *sim)
     sim->cv = (e[1] - e[0]) / (2.0 * dT);
     if (!(sim->cv > 0) || !isfinite(sim->cv))
         sim->cv = 1.0; /* only scales the conduction step limit */
-    return SPH_OK;
-}
-
-int sim_prepare(sph_sim *sim)
-{
-    int rc = params_finalise(sim);
-    if (rc)
-        return rc;
-    kernel_sampled_free(&sim->wh);
-    kernel_sampled_free(&sim->wH);
-    rc = kernel_sampled_init(&sim->wh, sim->kernel, sim->dim, sim->par.h);
-    if (!rc)
-        rc = kernel_sampled_init(&sim->wH, sim->kernel, sim->dim, sim->par.H);
-    if (rc)
-        return sim_fail(sim, rc, "kernel '%s' could not be sampled at h = %g, H = %g",
-                        sim->kernel->name, sim->par.h, sim->par.H);
-    sim->max_density = sim->eos->max_density
-                           ? sim->eos->max_density(sim->eos, sim->eos_params)
-                           : HUGE_VAL;
-    /* NaN is the one failure value a double-returning slot has */
-    if (isnan(sim->max_density))
-        return sim_fail(sim, SPH_ERR_CALLBACK, "EOS '%s': max_density function failed (NaN)",
-                        sim->eos->name);
-    if (!(sim->max_density > 0))
-        sim->max_density = HUGE_VAL;
     return SPH_OK;
 }
 

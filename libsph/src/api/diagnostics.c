@@ -5,7 +5,8 @@
 #include <math.h>
 #include <string.h>
 #include "domain/backend.h"
-#include "sim.h"
+#include "core/errors.h"
+#include "core/sim.h"
 
 SPH_API int sph_diagnostics(const sph_sim *sim, sph_diag *out)
 {

@@ -5,7 +5,11 @@
  */
 #include <math.h>
 #include <string.h>
-#include "sim.h"
+#include "api/fields.h"
+#include "core/errors.h"
+#include "core/sim.h"
+#include "physics/eos_update.h"
+#include "physics/rates.h"
 
 enum field_id {
     F_POSITION, F_VELOCITY, F_MASS, F_DENSITY, F_DENSITY_LONG, F_PRESSURE,

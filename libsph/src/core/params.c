@@ -7,7 +7,9 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
-#include "sim.h"
+#include "core/errors.h"
+#include "core/params.h"
+#include "core/sim.h"
 #include "eos/eos_registry.h"
 
 typedef struct param_row {

@@ -11,7 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "sph/sph.h"
-#include "io/hdf5_util.h"
+#include "base/hdf5_util.h"
 
 /* The longest string attribute we accept from a file. */
 #define H5U_MAX_STRING 65536

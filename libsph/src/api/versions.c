@@ -8,7 +8,7 @@
 #include <string.h>
 #include <gsl/gsl_version.h>
 #include "sph/sph.h"
-#include "io/hdf5_util.h"
+#include "base/hdf5_util.h"
 
 #define SPH_STR2(x) #x
 #define SPH_STR(x) SPH_STR2(x)

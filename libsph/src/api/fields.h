@@ -1,0 +1,14 @@
+/*
+ * fields.h - the field-description table behind sph_get_field, the
+ * snapshots and the numpy views (fields.c).
+ */
+#ifndef SPH_FIELDS_H
+#define SPH_FIELDS_H
+
+#include <stddef.h>
+#include "core/sim.h"
+
+/* The field value of owned particle i (component c). */
+double field_value(const sph_sim *sim, int field_index, size_t i, int comp);
+
+#endif

@@ -1,0 +1,24 @@
+/*
+ * particles.h - structure-of-arrays storage: growth, the locality re-sort,
+ * the last-good-state backup, the threads' accumulation copies
+ * (particles.c).
+ */
+#ifndef SPH_PARTICLES_H
+#define SPH_PARTICLES_H
+
+#include <stddef.h>
+#include "core/sim.h"
+
+int particles_reserve(sph_sim *sim, size_t cap);
+void particles_free(particle_arrays *pa);
+/* Permute owned particles into the order perm (perm[k] = old index of the
+ * particle that goes to k).  Uses backup arrays as scratch. */
+int particles_permute(sph_sim *sim, const size_t *perm);
+int backup_save(sph_sim *sim);
+void backup_restore(sph_sim *sim);
+void backup_free(state_backup *b);
+/* Accumulation copies of nfields arrays for nthreads - 1 extra threads. */
+int thread_buffers_reserve(sph_sim *sim, int nthreads, int nfields);
+void thread_buffers_free(sph_sim *sim);
+
+#endif
