@@ -220,12 +220,20 @@ SPH_API int sph_init(sph_sim *sim)
     if (!(sim->min_pair_distance > 0))
         return sim_fail(sim, SPH_ERR_PARTICLES, "particles %lld and %lld coincide",
                         (long long)sim->min_pair_id[0], (long long)sim->min_pair_id[1]);
-    for (size_t i = 0; i < sim->n_owned; i++)
-        if (sim->pa.rho[i] >= sim->max_density)
+    size_t dense = 0; /* the first particle at the EOS limit, n_owned: none */
+    while (dense < sim->n_owned && !(sim->pa.rho[dense] >= sim->max_density))
+        dense++;
+    if (backend_any(sim, dense < sim->n_owned)) {
+        if (dense < sim->n_owned)
             return sim_fail(sim, SPH_ERR_PARTICLES,
                             "initial density %g of particle %lld is at or above the EOS "
                             "limit %g (1/b): space the particles further apart",
-                            sim->pa.rho[i], (long long)sim->pa.id[i], sim->max_density);
+                            sim->pa.rho[dense], (long long)sim->pa.id[dense],
+                            sim->max_density);
+        return sim_fail(sim, SPH_ERR_PARTICLES,
+                        "an initial density in another part of the domain is at or above "
+                        "the EOS limit %g (1/b)", sim->max_density);
+    }
     if ((rc = prepare_artificial_stress(sim)) || (rc = estimate_cv(sim)) ||
         (rc = eos_energy_from_temperature(sim)))
         return rc;

@@ -62,7 +62,10 @@ typedef struct particle_arrays {
     double *T, *p, *pc, *cs;     /* derived: temperature, short and
                                     cohesive pressure, sound speed          */
     double *gradv[9];            /* velocity gradient (grad u)^{kl}        */
-    double *sr2[9];              /* S/rho^2 with S = -p I + sigma (viscous) */
+    double *sr2[9];              /* S/rho^2 with S = -p I + sigma (viscous);
+                                    the same storage as gradv: a particle's
+                                    S is made from its G, read first, and
+                                    nothing reads G after                   */
     double *pr2;                 /* -p/rho^2, the stress of the inviscid
                                     (isotropic) case                        */
     double *q[3];                /* two-step heat flux, then q/rho^2       */

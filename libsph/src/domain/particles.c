@@ -13,11 +13,14 @@
 #include "domain/particles.h"
 
 /* Every double array of particle_arrays, as (member, pointers in it): the
- * one list growth, freeing and the re-sort walk. */
+ * one list growth, freeing and the re-sort walk; and the members that are
+ * other names for a listed member's storage (alias, target, pointers). */
 #define PARTICLE_DOUBLE_ARRAYS(X)                                                          \
     X(x, 3) X(v, 3) X(a, 3) X(xs, 3) X(m, 1) X(rho, 1) X(rhoH, 1) X(drho, 1) X(e, 1)       \
-    X(de, 1) X(T, 1) X(p, 1) X(pc, 1) X(cs, 1) X(gradv, 9) X(sr2, 9) X(pr2, 1) X(q, 3)      \
+    X(de, 1) X(T, 1) X(p, 1) X(pc, 1) X(cs, 1) X(gradv, 9) X(pr2, 1) X(q, 3)      \
     X(rho_sum, 1) X(wsum, 1) X(R, 1) X(nnb, 1) X(pcr, 1)
+
+#define PARTICLE_ARRAY_ALIASES(X) X(sr2, gradv, 9)
 
 typedef struct array_row {
     size_t offset; /* of the member in particle_arrays */
@@ -30,15 +33,28 @@ static const array_row double_arrays[] = {PARTICLE_DOUBLE_ARRAYS(ARRAY_ROW)};
 /* A member left out of the list would never be grown: the list and the
  * struct must account for the same bytes (cap, the double pointers, id). */
 #define PLUS_COUNT(member, n) +n
-SPH_STATIC_ASSERT(sizeof(particle_arrays) == sizeof(size_t) +
-                      (0 PARTICLE_DOUBLE_ARRAYS(PLUS_COUNT)) * sizeof(double *) +
-                      sizeof(int64_t *),
+#define PLUS_ALIAS_COUNT(alias, target, n) +n
+SPH_STATIC_ASSERT(sizeof(particle_arrays) ==
+                      sizeof(size_t) +
+                          (0 PARTICLE_DOUBLE_ARRAYS(PLUS_COUNT)
+                               PARTICLE_ARRAY_ALIASES(PLUS_ALIAS_COUNT)) * sizeof(double *) +
+                          sizeof(int64_t *),
                   every_particle_array_is_listed);
 
 /* The k-th pointer of row r. */
 static double **array_slot(particle_arrays *pa, size_t r, int k)
 {
     return (double **)((char *)pa + double_arrays[r].offset) + k;
+}
+
+/* Point each alias at its target's storage. */
+static void set_aliases(particle_arrays *pa)
+{
+#define SET_ALIAS(alias, target, n) \
+    for (int k = 0; k < (n); k++)     \
+        pa->alias[k] = pa->target[k];
+    PARTICLE_ARRAY_ALIASES(SET_ALIAS)
+#undef SET_ALIAS
 }
 
 int particles_reserve(sph_sim *sim, size_t cap)
@@ -52,12 +68,15 @@ int particles_reserve(sph_sim *sim, size_t cap)
         for (int k = 0; k < double_arrays[r].count; k++) {
             double **slot = array_slot(pa, r, k);
             double *p = realloc(*slot, cap * sizeof(double));
-            if (!p)
+            if (!p) {
+                set_aliases(pa); /* the arrays grown so far moved */
                 return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
+            }
             /* zero the new tail so no field is ever read uninitialised */
             memset(p + pa->cap, 0, (cap - pa->cap) * sizeof(double));
             *slot = p;
         }
+    set_aliases(pa);
     int64_t *id = realloc(pa->id, cap * sizeof *id);
     if (!id)
         return sim_fail(sim, SPH_ERR_NOMEM, "out of memory for %zu particles", cap);
