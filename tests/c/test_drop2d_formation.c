@@ -1,8 +1,8 @@
 /*
  * test_drop2d_formation.c (suite slow) - the paper's central claim on the
- * CASES.md starting point: a 20 x 20 block (dx = 1, T = 0.2, h = 1, H = 2,
- * eta = 1, zeta = 0.1, kappa = 5, scaling thermostat tau = 5, dt = 0.01,
- * t = 150) forms a round drop whose bulk density sits on the vdW binodal at
+ * starting point of docs/cases.md §3.1: a 20 x 20 block (dx = 1, T = 0.2,
+ * h = 1, H = 2, eta = 1, zeta = 0.1, kappa = 5, scaling thermostat tau = 5,
+ * dt = 0.01, t = 150) forms a round drop whose bulk density sits on the vdW binodal at
  * the drop's mean temperature; with the hyperbolic kernel no particle pairs
  * up, with the bell-shaped cubic spline a good fraction does.
  */
@@ -59,7 +59,7 @@ static void form(const char *kernel, drop_result *res)
     for (int i = 0; i < N; i++)
         rg2 += (pow(pos[2 * i] - cx, 2) + pow(pos[2 * i + 1] - cy, 2)) / N;
     res->radius_gyr = sqrt(2.0 * rg2);
-    /* bulk: within half the drop radius of the centre (CASES.md metrics) */
+    /* bulk: within half the drop radius of the centre (docs/cases.md §4) */
     double bulk = 0;
     int nb = 0;
     for (int i = 0; i < N; i++)
@@ -99,7 +99,7 @@ int main(void)
     drop_result hyp, cub;
     form("hyperbolic", &hyp);
     CHECK_CLOSE(hyp.bulk_rho, hyp.binodal, 0.01, 0);  /* on the binodal to 1% */
-    CHECK_CLOSE(hyp.radius_area, 8.2, 0.03, 0);       /* CASES.md: about 8.2 */
+    CHECK_CLOSE(hyp.radius_area, 8.2, 0.03, 0);       /* docs/cases.md §3.1: about 8.2 */
     CHECK_CLOSE(hyp.radius_gyr, hyp.radius_area, 0.05, 0); /* round and uniform */
     CHECK(hyp.pair_fraction == 0.0);                  /* no tensile instability */
     form("cubic_spline", &cub);

@@ -5,7 +5,7 @@
  * Like GSL's rng/test.c, the generic checks loop over every registered EOS
  * (built-ins and the user tables this test registers), so a new EOS file is
  * tested without touching this one.  Then the specific physics: the vdW
- * binodal against METHOD.md's table and against its own defining conditions
+ * binodal against docs/method.md's table (§1.3) and against its own defining conditions
  * (equal pressure, equal chemical potential), the split into short- and
  * long-range pressure, the sound speed as an isentropic derivative, and the
  * ideal gas.
@@ -221,7 +221,7 @@ static void check_every_eos(void)
 
 /* ---- vdw ------------------------------------------------------------------ */
 
-/* METHOD.md 1: the Nugent & Posch coexistence table (a, b, k = 2, 0.5, 1). */
+/* docs/method.md §1.3: the Nugent & Posch coexistence table (a, b, k = 2, 0.5, 1). */
 static void check_binodal_table(void)
 {
     static const double T[] = {0.2, 0.4, 0.5, 0.7, 0.9};

@@ -1,6 +1,6 @@
 /*
  * test_kernels.c - every registered kernel table, in 1D, 2D and 3D, and the
- * kernel registry (ARCHITECTURE convention 13, after GSL's rng/test.c: the
+ * kernel registry (docs/architecture.md, convention 13, after GSL's rng/test.c: the
  * loop runs over sph_kernel_count/at, so a new kernel file is tested without
  * touching this one).
  *

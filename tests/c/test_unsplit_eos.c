@@ -1,7 +1,7 @@
 /*
  * test_unsplit_eos.c - with H = h and summation density the split van der
  * Waals EOS (repulsive part with h, cohesive part with H) reproduces the
- * unsplit EOS exactly (METHOD.md 3): the pressure field equals
+ * unsplit EOS exactly (docs/method.md §3.4): the pressure field equals
  * p = rho k T/(1 - b rho) - a rho^2, and the accelerations equal a brute-force
  * evaluation of  -sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a W_ab  with
  * the total pressure (no viscosity, no conduction, no motion).

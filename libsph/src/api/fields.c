@@ -1,5 +1,5 @@
 /*
- * fields.c - the field-description table (ARCHITECTURE convention 9): one
+ * fields.c - the field-description table (docs/architecture.md, convention 9): one
  * table drives sph_get_field, snapshot writing and the numpy views in Python.
  * Fields always come back in the order particles were added (id order).
  */

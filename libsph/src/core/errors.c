@@ -1,6 +1,6 @@
 /*
  * errors.c - status codes, messages on the handle, version queries
- * (ARCHITECTURE convention 7: codes plus a message, never abort or print).
+ * (docs/architecture.md, convention 7: codes plus a message, never abort or print).
  */
 #include <stdarg.h>
 #include <stdio.h>

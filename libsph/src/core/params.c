@@ -1,7 +1,7 @@
 /*
  * params.c - numeric parameters and choice options by key, validated against
- * one table (ARCHITECTURE convention 8, after zstd's setParameter/getBounds).
- * The keys are the TOML and Python keywords too (CASES.md, "Keys").
+ * one table (docs/architecture.md, convention 8, after zstd's setParameter/getBounds).
+ * The keys are the TOML and Python keywords too (docs/cases.md §1).
  */
 #include <math.h>
 #include <stddef.h>
@@ -464,7 +464,7 @@ int params_finalise(sph_sim *sim)
         return sim_fail(sim, SPH_ERR_RANGE, "parameter 'h' must be set (> 0) before sph_init");
     if (p->H == 0.0)
         p->H = 2.0 * p->h;
-    /* the cohesive pass is the long-range one (METHOD.md section 3): an H
+    /* the cohesive pass is the long-range one (docs/method.md §3): an H
      * below h is a typo (h and H swapped), not a model; without cohesion H
      * is not used */
     if (sim->eos->cohesive && p->H < p->h)

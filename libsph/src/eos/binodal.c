@@ -1,6 +1,6 @@
 /*
  * binodal.c - liquid-vapour coexistence of the van der Waals fluid by the
- * Maxwell equal-area construction (METHOD.md 1).
+ * Maxwell equal-area construction (docs/method.md §1.3).
  *
  * In specific volume v = 1/rho the isotherm is p(v) = kT/(v - b) - a/v^2.
  * Below Tc it has a minimum and a maximum (the spinodal, where

@@ -1,6 +1,6 @@
 /*
  * vdw.c - the van der Waals fluid in reduced units, per unit mass
- * (METHOD.md 1, 3, 6):
+ * (docs/method.md §1.2, §3.1):
  *
  *     p = rho k T / (1 - b rho) - a rho^2,      e = k T - a rho.
  *
@@ -56,7 +56,7 @@ static int vdw_pressure(const sph_eos_type *eos, const double *params,
             /* Adiabatic sound speed of the full EOS with c_v = k.  Inside
              * the spinodal the attractive term makes c^2 negative; the time
              * step still needs a signal speed there, so fall back to the
-             * repulsive part alone (METHOD.md 6). */
+             * repulsive part alone (docs/method.md §1.2, §6.3). */
             double rep = 2.0 * k * T[i] / (x * x);
             double c2 = rep - 2.0 * a * rho[i];
             if (!(c2 > 0.0))

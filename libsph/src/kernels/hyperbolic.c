@@ -8,7 +8,7 @@
  * f'' >= 0 everywhere and f'(0) = -6: unlike bell-shaped kernels its slope
  * is steepest at the origin, so the repulsive pressure force between two
  * approaching particles keeps growing and particles do not pair up under
- * tension (METHOD.md section 5).  f and f' are continuous at R = 1
+ * tension (docs/method.md §5.3).  f and f' are continuous at R = 1
  * (f = 1, f' = -3, f'' = 6 from both sides).
  *
  * Normalisation, by integrating f over the line, the plane and space:

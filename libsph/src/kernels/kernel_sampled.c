@@ -1,7 +1,7 @@
 /*
  * kernel_sampled.c - sample a kernel table once per simulation into cubic
  * Hermite pieces, evaluated inline by kernel_sampled.h in the pair loops
- * (ARCHITECTURE convention 6: no function-pointer call per pair).
+ * (docs/architecture.md, convention 6: no function-pointer call per pair).
  *
  * On interval i, R = (i + t) * step with t in [0, 1), and
  *   p(t) = c0 + c1 t + c2 t^2 + c3 t^3

@@ -1,7 +1,7 @@
 /*
  * kernel_sampled.h - a kernel table sampled for one dimension and smoothing
- * length, evaluated inline in the pair loops (ARCHITECTURE convention 6: no
- * function-pointer call per pair).
+ * length, evaluated inline in the pair loops (docs/architecture.md,
+ * convention 6: no function-pointer call per pair).
  *
  * f is represented on each interval [R_i, R_i+1] (R_i = i * step) by the cubic
  * Hermite interpolant of f and f' at the ends.  That is exact (to round-off)

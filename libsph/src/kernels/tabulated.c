@@ -22,7 +22,7 @@
  * computed exactly piece by piece (a polynomial times a monomial; summed
  * with Neumaier compensation), so norm[] makes the interpolated kernel
  * integrate to 1 to round-off.  No GSL call here: nothing can reach GSL's
- * error handler (ARCHITECTURE convention 7).
+ * error handler (docs/architecture.md, convention 7).
  *
  * Evaluation is a piece lookup and a Horner cubic through the version-2
  * context slots (the table reaches its data through `user`); libsph

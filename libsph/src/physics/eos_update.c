@@ -4,7 +4,7 @@
  * quantity for built-in tables - never one per particle).
  *
  * Temperature is read from e with the short-range density by default
- * (METHOD.md 3: T = (e + a rho)/k for vdw); the option
+ * (docs/method.md §3.3: T = (e + a rho)/k for vdw); the option
  * temperature_density = long reads it with rhoH, which makes cohesion an
  * exact pair potential that cannot heat.
  */
