@@ -124,7 +124,7 @@ def count_pairs(pos, rc, chunk=65536):
 # ---- the cases ----------------------------------------------------------------
 
 def drop_builder(sph, dim, n_target):
-    """A block of ~n_target particles with the drop2d physics (CASES.md)."""
+    """A block of ~n_target particles with the drop2d physics (docs/cases.md)."""
     side = max(2, int(round(n_target ** (1.0 / dim))))
     pos = sph.shapes.block([side] * dim, dx=1.0 if dim == 2 else 0.9)
     T0 = 0.2 if dim == 2 else 0.3

@@ -1,5 +1,5 @@
 /*
- * drop2d.c - the 2D drop formation (CASES.md: drop2d) through sph.h alone,
+ * drop2d.c - the 2D drop formation (docs/cases.md: drop2d) through sph.h alone,
  * as a C user would write it.
  *
  *   cc drop2d.c $(pkg-config --cflags --libs libsph) -o drop2d

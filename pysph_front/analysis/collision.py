@@ -1,5 +1,5 @@
 """Binary drop collisions: set-up, dimensionless numbers and outcome, on
-plain arrays (METHOD.md 8.4; CASES.md 'collision_headon, collision_offcenter').
+plain arrays (docs/method.md §8.4; docs/cases.md §5.9 ('collision_headon, collision_offcenter')).
 
 - ``weber``, ``reynolds``, ``ohnesorge``: We = rho D U^2 / sigma,
   Re = rho D U / eta, Oh = sqrt(We) / Re;
@@ -9,7 +9,7 @@ plain arrays (METHOD.md 8.4; CASES.md 'collision_headon, collision_offcenter').
   so that no two lattice rows meet nose to nose;
 - ``impact_parameter``: B = b / D measured from the centres of the two drops
   and their relative velocity;
-- ``drop_sizes`` / ``count_drops``: the CASES.md drop count (connected
+- ``drop_sizes`` / ``count_drops``: the docs/cases.md §4 drop count (connected
   components with a link of 1.5 x the median nearest-neighbour distance,
   pysph_front.analysis) split into drops (at least ``min_size`` particles),
   and small fragments (satellites, evaporated particles);

@@ -1,4 +1,4 @@
-"""Drop metrics, defined once (CASES.md, 'Metrics'), on plain arrays.
+"""Drop metrics, defined once (docs/cases.md §4 ('Metrics')), on plain arrays.
 
 - bulk density: mean density of the particles within half the drop radius of
   the centre of mass;

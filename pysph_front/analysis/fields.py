@@ -1,10 +1,10 @@
 """Field and shape metrics for the validation report, on plain arrays.
 
-These complement pysph_front.analysis (the CASES.md metrics, left as they
+These complement pysph_front.analysis (the docs/cases.md §4 metrics, left as they
 are) where those cannot answer:
 
 - ``reference_spacing``: the spacing (m / rho)^(1/d) of a uniform fluid of
-  density rho.  CASES.md's clustering metric divides by the *median*
+  density rho.  docs/cases.md's clustering metric divides by the *median*
   nearest-neighbour distance; once most particles have paired up (the
   cubic-spline drop) that median is itself a pair distance and the metric
   says little.  ``pairing`` measures nearest-neighbour distances against the
@@ -70,7 +70,7 @@ def drop_pieces(pos, spacing, link_factor=analysis.LINK_FACTOR, min_drop=10):
 
 
 def drop_of(pos, mass, density):
-    """The CASES.md drop metrics of the given particles taken as one drop
+    """The docs/cases.md §4 drop metrics of the given particles taken as one drop
     (no component search): dict centre, bulk_density (mean density within
     half the radius of the centre of mass), radius_area, radius_gyration."""
     pos = np.asarray(pos, dtype=np.float64)

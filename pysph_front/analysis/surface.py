@@ -113,7 +113,7 @@ def mode2_amplitude(pos, mass=1.0, axis=0, centre=None):
 
 def equivalent_radius(n_particles, mass, rho_bulk, dim):
     """The radius of the disc/ball of the drop's mass at its bulk density
-    (the equimolar radius; CASES.md 'radius from area/volume')."""
+    (the equimolar radius; docs/cases.md §4 ('radius from area/volume'))."""
     share = n_particles * float(mass) / rho_bulk
     return {2: np.sqrt(share / np.pi), 3: (3 * share / (4 * np.pi)) ** (1 / 3)}[dim]
 
@@ -162,7 +162,7 @@ def pressure_jump(pos, pressure, mass=1.0, density=None, radius=None, inner_frac
 def pair_forces(pos, mass, density, pressure_short, density_long, pressure_cohesive,
                 kernel, h, H, pairs=None):
     """The central pair forces of libsph's momentum equation for particles
-    at rest (METHOD.md 2-3, rates.c): F_ab on a =
+    at rest (docs/method.md §2-3, rates.c): F_ab on a =
     m_a m_b [-(p_a/rho_a^2 + p_b/rho_b^2) grad_a W(h)
              - (pc_a/rhoH_a^2 + pc_b/rhoH_b^2) grad_a W(H)],
     the viscous stress left out (zero at rest).  Returns (i, j, F) with F

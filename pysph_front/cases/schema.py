@@ -1,7 +1,7 @@
 """Which keys a case file may hold, table by table, and their types.
 
 A case file has one table per subsystem.  libsph's own parameter and option
-keys (sph_param_key / sph_option_key: the CASES.md vocabulary) are valid
+keys (sph_param_key / sph_option_key: the docs/cases.md §1 vocabulary) are valid
 TOML keys as they are; each lives in one table:
 
     [domain]     dim; periodic, box_min_x ... box_max_z

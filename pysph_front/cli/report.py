@@ -137,7 +137,7 @@ def counts_sentence(rows):
             f"{counts[MEASURED]} measured")
     if counts[PASS]:
         text += (f" (the passes: {bases['law']} against a physics law, {bases['claim']} "
-                 f"against a claim of the paper or CASES.md, {bases['regression']} within a "
+                 f"against a claim of the paper or docs/cases.md, {bases['regression']} within a "
                  "regression bound fitted to libsph's own runs)")
     return text
 
@@ -198,7 +198,7 @@ def render(sections, mode, command, total_seconds, version=""):
            "against the law or claim at the tolerance its row states; **measured**: a "
            "number reported for information, with no law to compare it with (the sections "
            "below say what disagrees and why).  The column \"tolerance from\" says whether "
-           "a pass / fail row is judged by a physics law, a claim of the paper or CASES.md, "
+           "a pass / fail row is judged by a physics law, a claim of the paper or docs/cases.md, "
            "or a regression bound (a band fitted to libsph's own runs: it guards against "
            "change, not against the law).", "",
            "Regenerate (from the repository root, with pysph_front importable):", "",

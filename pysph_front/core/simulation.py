@@ -60,7 +60,7 @@ class SimulationBase:
     pysph_front.Simulation).
 
     kernel, eos: registry names (see ``kernels()``, ``eos_names()``).
-    params: parameter and option keys (CASES.md vocabulary), as in ``set``.
+    params: parameter and option keys (docs/cases.md §1 vocabulary), as in ``set``.
     """
 
     def __init__(self, dim, kernel="hyperbolic", eos="vdw", **params):

@@ -51,7 +51,7 @@ PASS, FAIL, MEASURED = "pass", "fail", "measured"
 VERDICTS = (PASS, FAIL, MEASURED)
 
 #: where a pass / fail row's tolerance comes from: a physics law (with the
-#: band the validation justifies), a claim of the paper or of CASES.md's
+#: band the validation justifies), a claim of the paper or of docs/cases.md's
 #: reference runs, or a regression bound fitted to libsph's own runs (which
 #: guards against change, not against the law).  A measured row has none.
 LAW, CLAIM, REGRESSION = "law", "claim", "regression"

@@ -86,7 +86,7 @@ def run_case(name, t_end, sample=None, sample_every=None, chunks=50, **overrides
 
 
 def drop_state(pos, mass, rho, T, a=2.0, b=0.5, k=1.0):
-    """The CASES.md metrics of the largest drop, its mean temperature and
+    """The docs/cases.md §4 metrics of the largest drop, its mean temperature and
     the binodal liquid density there: dict."""
     dm = analysis.drop_metrics(pos, mass, rho)
     sel, _ = analysis.largest_drop(pos, dm["median_nn"])

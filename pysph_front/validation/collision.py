@@ -1,7 +1,7 @@
 """Binary drop collisions (collision_headon, collision_offcenter): two equal
 2D drops approach at relative speed U with impact parameter B = b/D;
 coalescence at low Weber number, separation at high (seed paper;
-METHOD.md 8.4; CASES.md).
+docs/method.md §8.4; docs/cases.md).
 
 Protocol.  One drop of the case's radius is cut from the case's lattice
 and relaxed on its own (scaling thermostat to the case temperature,
@@ -11,7 +11,7 @@ with their centres offset by b along y and given +-U/2
 (analysis.collision.collision_pair), then run with the case's physics and
 no thermostat, so energy is conserved and the conservation rows are
 measured on the collision itself.  Every SAMPLE_DT the drops are counted
-(CASES.md: connected components, link 1.5 x the median nearest-neighbour
+(docs/cases.md: connected components, link 1.5 x the median nearest-neighbour
 distance, pysph_front.analysis; a drop has at least MIN_DROP particles,
 smaller pieces are fragments: evaporated particles).  The outcome
 (analysis.collision.classify) is coalescence when the merged drop stays
@@ -25,7 +25,7 @@ density, D twice its radius from area; sigma the Laplace validation's
 measurement at the collision settings (static drops made as these are:
 T = 0.3, temperature_density = long; ``laplace.measure_collision``), from
 its result file when the report ran it before this one, else its full
-report's value ``laplace.SIGMA_2D_COLLISION``; CASES.md's 1.96 +- 0.21
+report's value ``laplace.SIGMA_2D_COLLISION``; docs/cases.md's 1.96 +- 0.21
 (T = 0.2, short) only when neither is at hand.
 
 quick: the two cases as their files say, plus the off-centre geometry at
@@ -56,7 +56,7 @@ TITLE = "Binary drop collisions: coalescence at low We, separation at high We"
 ORDER = 60
 
 HEADON, OFFCENTER = "collision_headon", "collision_offcenter"
-#: CASES.md's 2D surface tension (Laplace fit over R = 8-16, default
+#: docs/cases.md's 2D surface tension (Laplace fit over R = 8-16, default
 #: temperature_density, T = 0.2), used until the Laplace validation offers one
 SIGMA_CASES = (1.96, 0.21)
 #: how surface_tension names a sigma measured at the collision settings
@@ -83,7 +83,7 @@ def surface_tension(mode=None, out_dir=None):
     The Laplace validation's measurement at those settings: its result file
     of the same report (out_dir/../laplace/, entry laplace.COLLISION_KEY,
     written when the report ran it before this one) or, without one, the
-    full report's value laplace.SIGMA_2D_COLLISION; else CASES.md's (other
+    full report's value laplace.SIGMA_2D_COLLISION; else docs/cases.md's (other
     settings: see measured_at_settings).  Never starts a Laplace measurement
     itself."""
     if out_dir is not None and mode is not None:
@@ -105,7 +105,7 @@ def surface_tension(mode=None, out_dir=None):
         if math.isfinite(sig) and sig > 0:
             return sig, err, (f"{SIGMA_MEASURED} (the full report's value, "
                               "laplace.SIGMA_2D_COLLISION)")
-    return SIGMA_CASES[0], SIGMA_CASES[1], ("CASES.md (Laplace fit over R = 8-16, default "
+    return SIGMA_CASES[0], SIGMA_CASES[1], ("docs/cases.md (Laplace fit over R = 8-16, default "
                                             "temperature_density, T = 0.2)")
 
 
@@ -465,7 +465,7 @@ def text_of(result, mode):
            "at the collision settings: run it first in the same report)."),
         "",
         f"The outcome: drops = connected components of at least {MIN_DROP} particles (link "
-        "1.5 x the median nearest-neighbour distance, CASES.md); smaller pieces are "
+        "1.5 x the median nearest-neighbour distance, docs/cases.md); smaller pieces are "
         "fragments (evaporated particles).  Drop count over time (count (t from-to)):",
         "",
         "| run | start | R | We | Re | B | drop count over time | outcome | run |",
@@ -481,7 +481,7 @@ def text_of(result, mode):
               "read with rho) and are then crushed to the EOS limit 1/b; at T = 0.2, or at "
               "U >= 2.5 without artificial viscosity, the first particles that meet reach 1/b "
               "and the run stops.  So the high-We runs are limited to U = 2, and eta = 0.5 "
-              "(not CASES.md's 1) gives Re ~ 100 there."]
+              "(not docs/cases.md's 1) gives Re ~ 100 there."]
     lines += ["", _threshold_text(result)]
     lines += ["", "Off-centre collisions at B = 0.5 separate by stretching: the merged body "
               "stretches into a ligament more than D long that breaks, leaving the two drops "

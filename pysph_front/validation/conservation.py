@@ -1,5 +1,5 @@
 """Conservation: total momentum and energy over runs without thermostat
-(METHOD.md 2-3: pairwise antisymmetric force and energy sums, so momentum
+(docs/method.md §2-3: pairwise antisymmetric force and energy sums, so momentum
 is conserved to round-off and E = sum m (|u|^2/2 + e) up to the time
 integration error when no thermostat or body force acts).
 

@@ -1,6 +1,6 @@
 """Drop formation (drop2d, drop3d, drop3d_large): a square block / a cube
 of vdW fluid pulls itself into a round drop (seed paper's 2D and 3D
-formation; METHOD.md 8.1-8.2; CASES.md drop2d / drop3d).  drop3d_large (a
+formation; docs/method.md §8.1-8.2; docs/cases.md drop2d / drop3d).  drop3d_large (a
 20^3 cube at the spacing whose summation density is the liquid's; see its
 case file for why drop3d's spacing fails above 10^3) runs in full mode only.
 
@@ -8,7 +8,7 @@ Measured on the final state of each case: the equilibrium radius from the
 area / volume of the particles' share and from the radius of gyration, the
 bulk density against the vdW binodal liquid density at the drop's final
 mean temperature, roundness (spread of the outermost radius over direction
-bins), the clustering metrics of CASES.md, and the density and temperature
+bins), the clustering metrics of docs/cases.md, and the density and temperature
 profiles across the surface (figure).
 """
 import numpy as np
@@ -28,7 +28,7 @@ CASES = (("drop2d", 60.0, 150.0), ("drop3d", 10.0, 50.0), ("drop3d_large", None,
 #: round: boundary spread below this (a square block 0.13, a cube 0.11, a
 #: lattice disc / sphere of this size 0.014 / 0.016)
 ROUND = 0.04
-#: CASES.md's reference run of drop2d
+#: docs/cases.md §3.1's reference run of drop2d
 REF_RADIUS_2D = 8.2
 REF_MIN_PAIR = 0.8
 
@@ -83,7 +83,7 @@ def rows_for(name, run, M):
     what = "area" if run.dim == 2 else "volume"
     if run.dim == 2:
         rows.append(Row(name, f"equilibrium radius R from the {what} of N m / rho_bulk",
-                        f"about {REF_RADIUS_2D} (CASES.md reference run); within 3%", g(R_A),
+                        f"about {REF_RADIUS_2D} (docs/cases.md §3.1 reference run); within 3%", g(R_A),
                         pct(R_A / REF_RADIUS_2D - 1),
                         judged(abs(R_A / REF_RADIUS_2D - 1) < 0.03), CLAIM))
     else:
@@ -95,7 +95,7 @@ def rows_for(name, run, M):
                     "(diffuse surface: a few % more; 5% tolerance)", g(R_g),
                     pct(R_g / R_A - 1), judged(abs(R_g / R_A - 1) < 0.05), LAW))
     rows.append(Row(name, f"bulk density (r < R/2) at the final mean T = {M['T_drop']:.4f}",
-                    f"binodal liquid density {M['rho_liquid']:.4f} within 1% (CASES.md)",
+                    f"binodal liquid density {M['rho_liquid']:.4f} within 1% (docs/cases.md)",
                     g(M["bulk_density"]), pct(M["bulk_over_liquid"] - 1),
                     judged(abs(M["bulk_over_liquid"] - 1) < 0.01), LAW))
     T0 = run.params["thermostat_T"]
@@ -118,12 +118,12 @@ def rows_for(name, run, M):
                     f"{M['clustered_fraction'] * run.n:.0f} particles",
                     judged(M["clustered_fraction"] == 0.0), CLAIM))
     rows.append(Row(name, "min pair distance / median nn distance",
-                    f">= {REF_MIN_PAIR} (CASES.md reference run)",
+                    f">= {REF_MIN_PAIR} (docs/cases.md §3.1 reference run)",
                     g(M["min_pair_over_median"], 3), pct(M["min_pair_over_median"] / REF_MIN_PAIR
                                                          - 1),
                     judged(M["min_pair_over_median"] >= REF_MIN_PAIR), CLAIM))
     rows.append(Row(name, "min nn distance / median nn, below the outermost layer",
-                    f">= {REF_MIN_PAIR} (CASES.md reference run, for all particles)",
+                    f">= {REF_MIN_PAIR} (docs/cases.md §3.1 reference run, for all particles)",
                     g(M["nn_inner_min"], 3), pct(M["nn_inner_min"] / REF_MIN_PAIR - 1),
                     judged(M["nn_inner_min"] >= REF_MIN_PAIR), CLAIM))
     rows.append(Row(name, "SPH density of the outermost particle layer / bulk",
@@ -216,7 +216,7 @@ def validate(mode, out_dir):
     results, rows, initial = [], [], {}
     text = ["Each case runs its file in `cases/` (`sph run drop2d`, `sph run drop3d`, "
             "`sph run drop3d_large`) to "
-            "the time below; the final state is measured.  Metrics as defined in CASES.md "
+            "the time below; the final state is measured.  Metrics as defined in docs/cases.md "
             "(bulk density inside R/2, R from the particles' share and from gyration, "
             "clustering against the median nearest-neighbour distance); roundness and the "
             "mass-density profile from `pysph_front.analysis.fields`.", ""]
@@ -242,7 +242,7 @@ def validate(mode, out_dir):
                     f"{M['interface']['r_half']:.2f}.")
     low = [(name, M) for name, _, M in results if M["min_pair_over_median"] < REF_MIN_PAIR]
     if low:
-        text += ["", "**Where it disagrees with CASES.md**: the smallest pair distance over the "
+        text += ["", "**Where it disagrees with docs/cases.md**: the smallest pair distance over the "
                  f"median nearest-neighbour distance is below the reference run's {REF_MIN_PAIR} "
                  "(" + "; ".join(f"{n}: {M['min_pair_over_median']:.3f}, the closest pair at "
                                  f"r = {M['closest_r_over_R']:.2f} of the outermost radius"
@@ -253,7 +253,7 @@ def validate(mode, out_dir):
                      for n, M in low) + "); below that layer the minimum is "
                  + "; ".join(f"{M['nn_inner_min']:.3f} ({n})" for n, M in low)
                  + (", and no particle anywhere is closer than half the median (the pairing "
-                    "CASES.md counts)" if all(M["clustered_fraction"] == 0 for _, M in low)
+                    "docs/cases.md counts)" if all(M["clustered_fraction"] == 0 for _, M in low)
                     else "") + ".  Tried on drop2d (exploration runs, not repeated by the "
                  "report; t = 150, the minimum averaged over "
                  "t = 50-150): dt = 0.005 gives 0.71, `temperature_density = long` 0.72, "

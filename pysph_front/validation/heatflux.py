@@ -1,5 +1,5 @@
 """Heat flux: the single-step form of Cleary & Monaghan against the two-step
-form of Nugent & Posch in the drop formation (METHOD.md 4; the seed paper
+form of Nugent & Posch in the drop formation (docs/method.md §4; the seed paper
 credits the single-step form with a smoother temperature field).
 
 Smoothness of the temperature field, at sample times during the run:
@@ -83,7 +83,7 @@ def validate(mode, out_dir):
                     "within 1%", g(two["final"]["R"]), pct(dR), judged(abs(dR) < 0.01), LAW))
     db = two["final"]["bulk_over_liquid"] - 1
     rows.append(Row("drop2d_heatflux", "two-step: bulk density vs binodal at the final T",
-                    "within 1% (CASES.md)", g(two["final"]["bulk_over_liquid"], 4), pct(db),
+                    "within 1% (docs/cases.md)", g(two["final"]["bulk_over_liquid"], 4), pct(db),
                     judged(abs(db) < 0.01), LAW))
 
     fig = figure(17, 4.2)
@@ -120,7 +120,7 @@ def validate(mode, out_dir):
     fig.savefig(path)
 
     text = [
-        "Both runs are drop2d (CASES.md starting point, hyperbolic h = 1, H = 2, kappa = 5, "
+        "Both runs are drop2d (docs/cases.md §3.1 starting point, hyperbolic h = 1, H = 2, kappa = 5, "
         "scaling thermostat tau = 5), differing only in `heat_flux` (`sph run drop2d`, "
         f"`sph run drop2d_heatflux`), to t = {t_end:g}.  S is sampled every "
         f"{runs['single_step'].samples[1][0]:g} time units; the maps show the deviation "

@@ -1,15 +1,15 @@
 """Tensile instability: the same drop formation with the bell-shaped cubic
 spline, the cubic spline with Monaghan's artificial stress, and the
 hyperbolic kernel, at the same h and H (seed paper: the hyperbolic kernel
-removes the pairing; METHOD.md 5; CASES.md: cubic_spline pairs a fifth to
+removes the pairing; docs/method.md §5; docs/cases.md: cubic_spline pairs a fifth to
 a quarter of the particles at h = 1.0 and 1.2, none at h = 0.8).
 
 Per run, on the final state:
-- clustered fraction (CASES.md): nearest neighbour closer than half the
+- clustered fraction (docs/cases.md): nearest neighbour closer than half the
   median nearest-neighbour distance; min pair / median;
 - paired fraction against the bulk spacing (m / rho_bulk)^(1/2)
   (analysis.fields.pairing): once most particles have paired, the median
-  itself is a pair distance and the CASES.md fraction under-counts;
+  itself is a pair distance and the docs/cases.md fraction under-counts;
 - drops of >= 10 particles linked at LINK = 2 bulk spacings, and the
   particles shed outside them (analysis.fields.drop_pieces);
 plus the paired fraction over time (figure).
@@ -37,13 +37,13 @@ RUNS = (
     ("cubic_spline, h = 1.2, H = 2.4", "drop2d_kernels_cubic", {"h": 1.2, "H": 2.4}, True),
     ("hyperbolic, h = 1.2", "drop2d", {"h": 1.2}, True),
 )
-#: CASES.md: "roughly a fifth to a quarter" paired at h = 1.0 and 1.2
+#: docs/cases.md §3.2: "roughly a fifth to a quarter" paired at h = 1.0 and 1.2
 CLAIM_RANGE = (0.20, 0.25)
-#: clustering means more than this fraction (CASES.md metric): the
+#: clustering means more than this fraction (docs/cases.md metric): the
 #: hyperbolic-vs-cubic comparison row and the paired-fraction rows
 CLUSTERS = 0.10
 LIQUID_SPACING = (1 / 1.894) ** 0.5      # (m / rho_l)^(1/2) at T = 0.2
-#: drops: particles linked at this many bulk spacings.  Not CASES.md's 1.5
+#: drops: particles linked at this many bulk spacings.  Not docs/cases.md's 1.5
 #: median spacings: the clumps of a paired-up drop lie up to twice the
 #: spacing apart (cubic_spline at h = 1.2 falls into 7 "drops" and 278
 #: "shed" particles at 1.5 spacings, one drop of 400 at 2, 2.5 or 3)
@@ -76,7 +76,7 @@ def _sample(sim):
 
 def _stable(label):
     """Runs that must not pair: the hyperbolic kernel, and the cubic spline
-    at h = 0.8 (CASES.md)."""
+    at h = 0.8 (docs/cases.md)."""
     return label.startswith("hyperbolic") or "h = 0.8" in label
 
 
@@ -89,9 +89,9 @@ def _claim(label):
     if "art. stress" in label:
         return "Monaghan's remedy: less pairing than the cubic spline alone", None
     if "h = 0.8" in label:
-        return "0 at h = 0.8 (CASES.md)", lambda f: f == 0.0
+        return "0 at h = 0.8 (docs/cases.md)", lambda f: f == 0.0
     lo, hi = CLAIM_RANGE
-    return (f"{lo:g}-{hi:g}: clusters at h = 1.0 and 1.2 (CASES.md)",
+    return (f"{lo:g}-{hi:g}: clusters at h = 1.0 and 1.2 (docs/cases.md)",
             lambda f: lo <= f <= hi)
 
 
@@ -161,12 +161,12 @@ def validate(mode, out_dir):
 
     path = out_dir / "kernels_side_by_side.png"
     _figure(path, runs)
-    text = [f"Every run is drop2d (CASES.md starting point: 20 x 20 block, dx = 1, eta = 1, "
+    text = [f"Every run is drop2d (docs/cases.md §3.1 starting point: 20 x 20 block, dx = 1, eta = 1, "
             f"zeta = 0.1, kappa = 5, scaling thermostat to T = 0.2, tau = 5, dt = 0.01) to "
             f"t = {t_end:g}, with the short-range kernel and h as labelled and H = 2 unless "
             "stated (`sph run drop2d`, `sph run drop2d_kernels_cubic [--set h=0.8]`, "
             "`sph run drop2d_kernels_stress`).", "",
-            "| run | clustered (CASES.md) | min pair / median | paired (bulk spacing) | "
+            "| run | clustered (docs/cases.md) | min pair / median | paired (bulk spacing) | "
             "drops / shed | R | rho_bulk / rho_l(T) | status | time |",
             "|---|---|---|---|---|---|---|---|---|"]
     for label, case, over, run, M in runs:
@@ -180,13 +180,13 @@ def validate(mode, out_dir):
 
 
 def _findings(runs, by):
-    """The paragraph on what agrees and disagrees with CASES.md, from the
+    """The paragraph on what agrees and disagrees with docs/cases.md, from the
     measured values (and the exploration runs, marked as such)."""
     hyp, cub = by["hyperbolic, h = 1"], by["cubic_spline, h = 1"]
     out = [f"**Hyperbolic against cubic spline**: at the same h = 1, H = 2 the hyperbolic "
            f"drop has no particle closer than half the median spacing (min pair / median "
            f"{hyp['min_pair_over_median']:.2f}), the cubic-spline drop "
-           f"{cub['clustered_fraction']:.3f} by CASES.md's metric ("
+           f"{cub['clustered_fraction']:.3f} by docs/cases.md §4's metric ("
            + ("within its range of a fifth to a quarter)."
               if CLAIM_RANGE[0] <= cub["clustered_fraction"] <= CLAIM_RANGE[1]
               else "outside its range of a fifth to a quarter, so its row fails).")]
@@ -195,23 +195,23 @@ def _findings(runs, by):
         lo, hi = CLAIM_RANGE
         where = "within" if lo <= c12["clustered_fraction"] <= hi else "outside"
         out.append(f"At h = 1.2 the fraction is {c12['clustered_fraction']:.3f}, {where} "
-                   "CASES.md's range" + (" (above it)" if c12["clustered_fraction"] > hi
+                   "docs/cases.md's range" + (" (above it)" if c12["clustered_fraction"] > hi
                                           else "") + ".")
         if not all(lo <= by[k]["clustered_fraction"] <= hi for k in by
                    if k.startswith("cubic_spline, h = 1")):
             out.append("The cubic spline clusters here, as the seed paper says, but more "
-                       "than CASES.md's reference run: the rows that state CASES.md's range "
+                       "than docs/cases.md §3.1's reference run: the rows that state docs/cases.md's range "
                        "fail rather than widen it after the run.  The cause is not "
                        "established: the reference implementation's pairing is one number "
                        "per h, without a spread over runs to compare with.")
-    out.append("CASES.md's metric under-counts once most particles have paired: the median "
+    out.append("docs/cases.md §4's metric under-counts once most particles have paired: the median "
                "nearest-neighbour distance is then itself a pair distance (cubic_spline, "
                f"h = 1: median {cub['median_nn']:.3f} against the bulk spacing "
                f"{cub['spacing']:.3f}), so the table also counts pairs against the bulk "
                f"spacing: {cub['paired_fraction']:.2f} of the particles at h = 1.")
     if "cubic_spline, h = 0.8" in by:
         sp = cub["spacing"]
-        out.append("Why h matters (Swegle's condition, METHOD.md 5): the cubic spline's "
+        out.append("Why h matters (Swegle's condition, docs/method.md §5): the cubic spline's "
                    "repulsive force |W'| peaks at r = 2h/3 and falls to 0 at r = 0, so a "
                    "neighbour nearer than 2h/3 is pushed less the closer it comes and the "
                    f"cohesion pulls it in; the liquid's spacing {sp:.3f} is "
@@ -274,10 +274,10 @@ def _figure(path, runs):
     ax["time"].legend(fontsize=7)
     x = np.arange(n)
     ax["bars"].bar(x - 0.2, [M["clustered_fraction"] for *_, M in runs], 0.4,
-                   label="clustered (CASES.md: nn < 0.5 median nn)")
+                   label="clustered (docs/cases.md: nn < 0.5 median nn)")
     ax["bars"].bar(x + 0.2, [M["paired_fraction"] for *_, M in runs], 0.4,
                    label="paired (nn < 0.5 bulk spacing)")
-    ax["bars"].axhspan(*CLAIM_RANGE, color="0.85", zorder=0, label="CASES.md: 0.20-0.25")
+    ax["bars"].axhspan(*CLAIM_RANGE, color="0.85", zorder=0, label="docs/cases.md §3.2: 0.20-0.25")
     ax["bars"].set_xticks(x, [r[0].replace(", ", "\n", 1) for r in runs], fontsize=6)
     ax["bars"].set_ylabel("fraction of particles")
     ax["bars"].legend(fontsize=7)

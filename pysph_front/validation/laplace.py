@@ -1,4 +1,4 @@
-"""Laplace law (issue 4, item 4; METHOD.md 8.3): the pressure jump of
+"""Laplace law (issue 4, item 4; docs/method.md §8.3): the pressure jump of
 static drops is linear in 1/R, dp = (d - 1) sigma / R; sigma from the slope.
 
 Cases laplace2d / laplace3d (one drop each) are run at several sizes by
@@ -14,7 +14,7 @@ uncertainties (scaled by the reduced chi^2 where the scatter exceeds the
 error bars).  The mean of libsph's pressure field over the bulk is fitted
 too and reported next to it.
 
-CASES.md's reference (an independent implementation of METHOD.md with the
+docs/cases.md's reference (an independent implementation of docs/method.md with the
 drop2d parameters): 2D sigma = 1.96 +- 0.21 over R = 8-16; drops with R
 below about 1.5 x the cohesive support 2H do not follow 1/R.  The 2D radii
 here start at that bound (1.5 x 2H = 6); the 3D radii (full mode) span
@@ -66,7 +66,7 @@ T_FORM = {"quick": {2: 80.0, 3: 15.0}, "full": {2: 150.0, 3: 50.0}}
 #: averaging window and samples after formation (residual breathing)
 T_AVERAGE = {"quick": {2: 16.0, 3: 4.0}, "full": {2: 30.0, 3: 10.0}}
 SAMPLES = {"quick": {2: 9, 3: 3}, "full": {2: 16, 3: 6}}
-#: CASES.md's 2D reference: sigma, its uncertainty, the radii it covers
+#: docs/cases.md's 2D reference: sigma, its uncertainty, the radii it covers
 REF_SIGMA_2D = (1.96, 0.21, "R = 8-16")
 #: the radii of that reference (with some margin: our 40 x 40 block, R = 16.8)
 REF_RMAX = 17.0
@@ -233,9 +233,9 @@ def _figure(path, res, coll=None):
         ax.plot(xx, k * fe["sigma"] * xx, "--", color="C1", lw=0.8)
         if dim == 2:
             ax.plot(xx, REF_SIGMA_2D[0] * xx, ":", color="k",
-                    label=f"CASES.md σ = {REF_SIGMA_2D[0]} (p0 = 0)")
+                    label=f"docs/cases.md σ = {REF_SIGMA_2D[0]} (p0 = 0)")
         ax.axvline(1 / (1.5 * 4.0), color="grey", lw=0.8, ls="--",
-                   label="R = 1.5 x 2H (CASES.md: off 1/R beyond)")
+                   label="R = 1.5 x 2H (docs/cases.md: off 1/R beyond)")
         ax.set_xlabel("1 / R")
         ax.set_ylabel("pressure jump dp")
         ax.set_title(f"laplace{dim}d: dp = p0 + {'' if k == 1 else '2 '}σ / R")
@@ -261,7 +261,7 @@ def rows_for(dim, r):
         ref, ref_err, where = REF_SIGMA_2D
         dev = fit["sigma"] - ref
         comb = math.hypot(fit["sigma_err"], ref_err)
-        rows.append(Row(case, "σ against CASES.md's reference",
+        rows.append(Row(case, "σ against docs/cases.md's reference",
                         f"σ = {ref} ± {ref_err} ({where}, independent implementation); "
                         "within 2 combined standard errors",
                         pm(fit["sigma"], fit["sigma_err"]),
@@ -271,7 +271,7 @@ def rows_for(dim, r):
         if fr:
             dev = fr["sigma"] - ref
             comb = math.hypot(fr["sigma_err"], ref_err)
-            rows.append(Row(case, f"σ over CASES.md's radii only (R ≤ {REF_RMAX:g}, "
+            rows.append(Row(case, f"σ over docs/cases.md's radii only (R ≤ {REF_RMAX:g}, "
                             f"{fr['dof'] + 2} drops)",
                             f"σ = {ref} ± {ref_err} ({where}); within 2 combined "
                             "standard errors",

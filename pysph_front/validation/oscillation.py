@@ -1,4 +1,4 @@
-"""Drop oscillation (issue 4, item 5; METHOD.md 8.3): the n = 2 mode of a
+"""Drop oscillation (issue 4, item 5; docs/method.md §8.3): the n = 2 mode of a
 drop against Rayleigh's law, omega^2 = n (n^2 - 1) sigma / (rho R^3) (2D),
 n (n - 1)(n + 2) sigma / (rho R^3) (3D), with sigma from the Laplace fit
 (validation.laplace) and the bulk density; the damping against the viscous
@@ -17,7 +17,7 @@ plus the spread over sub-windows of the record (the drop is not a perfect
 damped oscillator: it yields slightly and sets).
 The ratio omega / omega_Rayleigh is extrapolated linearly in 1/R to R -> oo.
 
-CASES.md (an independent implementation with the drop2d parameters): small
+docs/cases.md (an independent implementation with the drop2d parameters): small
 2D drops oscillate 25-31% faster than Rayleigh with sigma = 1.96 (R = 8.2:
 1.31, R = 12.3: 1.245), because the interface is not thin against R; the
 damping is close to 4 nu / R^2.
@@ -40,7 +40,7 @@ CASES = {2: "oscillation2d", 3: "oscillation3d"}
 MODE = 2
 #: the surface displacement at the turning point, as a fraction of R
 EPS = 0.05
-#: what the amplitude and the run length are sized with (CASES.md's small-
+#: what the amplitude and the run length are sized with (docs/cases.md's small-
 #: drop excess): omega ~ EXPECTED_RATIO x Rayleigh
 EXPECTED_RATIO = 1.25
 #: block sizes (a subset of laplace.BLOCKS: the formed drops are shared),
@@ -49,11 +49,11 @@ BLOCKS = {"quick": {2: (20, 24, 28), 3: (8,)},
           "full": {2: (20, 30, 40, 50), 3: (10, 12)}}
 PERIODS = {"quick": {2: 2.0, 3: 2.0}, "full": {2: 3.0, 3: 2.0}}
 SAMPLES_PER_PERIOD = 60
-#: CASES.md's ratios omega / omega_Rayleigh (sigma = 1.96) at R = 8.2, 12.3
+#: docs/cases.md's ratios omega / omega_Rayleigh (sigma = 1.96) at R = 8.2, 12.3
 REF_RATIOS_2D = ((8.2, 1.31), (12.3, 1.245))
 #: the band of each drop's omega / omega_Rayleigh around 1: the size of the
 #: finite-interface correction allowed at these R (issue 15's target for the
-#: extrapolated ratio is 3%); CASES.md's small 2D drops run 25-31% faster,
+#: extrapolated ratio is 3%); docs/cases.md's small 2D drops run 25-31% faster,
 #: which is outside it, and the rows say so
 PERIOD_TOL = 0.10
 #: the band of each drop's decay rate around the viscous rate: the spread of
@@ -129,8 +129,8 @@ def measure(mode, out_dir, dims=(2, 3), log=None):
         sigma, sigma_err = fit_l["sigma"], fit_l["sigma_err"]
         if not (math.isfinite(sigma) and sigma > 0 and math.isfinite(sigma_err)):
             # a failed Laplace fit (quick mode's few small drops): size the
-            # runs and compare with CASES.md's sigma instead, and say so
-            source += (f" gave σ = {g(sigma)}, unusable; CASES.md's σ = "
+            # runs and compare with docs/cases.md's sigma instead, and say so
+            source += (f" gave σ = {g(sigma)}, unusable; docs/cases.md's σ = "
                        f"{laplace.REF_SIGMA_2D[0]} ± {laplace.REF_SIGMA_2D[1]} used instead")
             sigma, sigma_err = laplace.REF_SIGMA_2D[0], laplace.REF_SIGMA_2D[1]
         drops = [measure_drop(dim, n, mode, sigma, cache, log) for n in BLOCKS[mode][dim]]
@@ -182,14 +182,14 @@ def rows_for(dim, r):
                         pm(y, e), f"{y - 1:+.0%} ({(y - 1) / e:+.1f} σ)" if e > 0 else "nan",
                         judged(bool(abs(y - 1) <= 2 * e)), LAW))
     if dim == 2:
-        # CASES.md's ratios against the drop nearest in radius, with its
+        # docs/cases.md's ratios against the drop nearest in radius, with its
         # sigma (1.96) in Rayleigh's law, so the two frequencies compare
         for R_ref, ref in REF_RATIOS_2D:
             d = min(r["drops"], key=lambda d: abs(d["R"] - R_ref))
             k = math.sqrt(r["sigma"] / laplace.REF_SIGMA_2D[0])
             ours, err = d["ratio"] * k, d["ratio_err_fit"] * k
-            rows.append(Row(case, f"ω/ω_Rayleigh with CASES.md's σ = 1.96, R = {d['R']:.1f} "
-                            f"(nearest to its R = {R_ref})", f"CASES.md: {ref}; within 2 "
+            rows.append(Row(case, f"ω/ω_Rayleigh with docs/cases.md's σ = 1.96, R = {d['R']:.1f} "
+                            f"(nearest to its R = {R_ref})", f"docs/cases.md: {ref}; within 2 "
                             "standard errors", pm(ours, err),
                             f"{ours - ref:+.3f} ({(ours - ref) / err:+.1f} σ)"
                             if err > 0 else "nan", judged(bool(abs(ours - ref) <= 2 * err)),
@@ -238,7 +238,7 @@ def _figures(out_dir, res):
                     label=f"linear in 1/R: {pm(ext['y_inf'], ext['y_inf_err_total'])} at 1/R = 0")
         if dim == 2:
             ax.plot([1 / R for R, _ in REF_RATIOS_2D], [v for _, v in REF_RATIOS_2D], "kx",
-                    label="CASES.md (σ = 1.96)")
+                    label="docs/cases.md (σ = 1.96)")
         ax.axhline(1, color="grey", lw=0.6, ls="--")
         ax.set_xlim(0, None)
         ax.set_xlabel("1 / R")
@@ -283,9 +283,9 @@ def _text(mode, res):
     r2 = res.get(2)
     if r2 and len(r2["drops"]) >= 3:
         lines += [
-            "**Against CASES.md.** ω/ω_R over R = " + ", ".join(
+            "**Against docs/cases.md.** ω/ω_R over R = " + ", ".join(
                 f"{d['R']:.1f}: {d['ratio']:.2f}" for d in r2["drops"]) +
-            f" (σ = {r2['sigma']:.2f}). CASES.md's small-drop excess (1.31 at R = 8.2, 1.245 at "
+            f" (σ = {r2['sigma']:.2f}). docs/cases.md's small-drop excess (1.31 at R = 8.2, 1.245 at "
             "12.3 with σ = 1.96) is matched at those radii once the same σ is used, but the "
             "ratio does not fall towards 1 as R grows, as an interface-width effect would: "
             "the larger drops' first swing is damped much more than their later, smaller "

@@ -8,7 +8,7 @@ import pytest
 ROOT = pathlib.Path(os.environ.get("SPH_SOURCE_ROOT",
                                    pathlib.Path(__file__).resolve().parents[2]))
 
-# drop2d's physics on a smaller block (CASES.md starting point)
+# drop2d's physics on a smaller block (docs/cases.md §3.1 starting point)
 DROP_PARAMS = dict(h=1.0, H=2.0, eta=1.0, zeta=0.1, kappa=5.0, dt=0.01,
                    thermostat="scaling", thermostat_T=0.2, thermostat_tau=5.0)
 

@@ -1,4 +1,4 @@
-"""Binary drop collisions (issue 4, item 6; METHOD.md 8.4), the quick
+"""Binary drop collisions (issue 4, item 6; docs/method.md §8.4), the quick
 runs of pysph_front.validation.collision: the head-on case file coalesces
 at its low We, the off-centre one (B = 0.5) separates at its high We, the
 off-centre geometry at the low speed coalesces, and the collisions (no

@@ -1,4 +1,4 @@
-"""The default case in full (15 000 steps), against CASES.md's numbers for
+"""The default case in full (15 000 steps), against docs/cases.md's numbers for
 drop2d: a round drop of radius about 8.2 whose bulk density is within 1% of
 the binodal liquid density at T = 0.2, with no clustering, and no pair
 closer than 0.8 of the median neighbour spacing (not met yet: strict xfail).
@@ -10,7 +10,7 @@ import pytest
 
 import pysph_front as sph
 
-#: CASES.md's reference run: no pair closer than this fraction of the median
+#: docs/cases.md §3.1's reference run: no pair closer than this fraction of the median
 #: nearest-neighbour spacing
 REF_MIN_PAIR = 0.8
 
@@ -39,7 +39,7 @@ def test_drop2d_default(run):
     assert len(list(out.glob("snapshot_*.h5"))) == 11
 
 
-@pytest.mark.xfail(strict=True, reason="CASES.md's closest pair >= 0.8 median spacing: libsph "
+@pytest.mark.xfail(strict=True, reason="docs/cases.md's closest pair >= 0.8 median spacing: libsph "
                    "gives 0.75 (a surface pair; below the outermost layer 0.94). Issue 16 "
                    "(particle shifting with its free-surface treatment) is to close it.")
 def test_drop2d_closest_pair(run):

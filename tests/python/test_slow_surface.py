@@ -1,11 +1,11 @@
 """The laws of the surface cases, asserted on libsph runs (slow suite):
-Laplace (dp linear in 1/R, sigma against CASES.md's reference) on 2D drops
-formed as drop2d, and Rayleigh (the n = 2 period) with CASES.md's expected
+Laplace (dp linear in 1/R, sigma against docs/cases.md's reference) on 2D drops
+formed as drop2d, and Rayleigh (the n = 2 period) with docs/cases.md's expected
 excess for drops this small; Rayleigh's law itself and the damping of the
 R = 12.6 drop are not met yet (strict expected failures naming issue 15).
 
 The drops are those of pysph_front.validation.laplace / oscillation in full
-mode (R = 8.4-21 for Laplace, CASES.md used 8-16; 8.4 and 12.6 for the
+mode (R = 8.4-21 for Laplace, docs/cases.md used 8-16; 8.4 and 12.6 for the
 oscillation), formed once and shared through a snapshot cache.  About 5
 minutes on 2 free cores.
 """
@@ -19,7 +19,7 @@ import pytest
 from pysph_front.analysis import surface as asf
 from pysph_front.validation import laplace, oscillation
 
-#: CASES.md (an independent implementation, drop2d parameters)
+#: docs/cases.md (an independent implementation, drop2d parameters)
 SIGMA_REF, SIGMA_REF_ERR = 1.96, 0.21
 #: its omega / omega_Rayleigh (with SIGMA_REF) at R = 8.2 and 12.3
 RATIO_REF = ((8.2, 1.31), (12.3, 1.245))
@@ -66,7 +66,7 @@ def test_laplace_2d_linear_in_inverse_radius(laplace2d):
 
 
 def test_laplace_2d_sigma_against_cases(laplace2d):
-    """sigma over CASES.md's radii agrees with its 1.96 +- 0.21 within two
+    """sigma over docs/cases.md's radii agrees with its 1.96 +- 0.21 within two
     combined standard errors."""
     fit = laplace2d["fit"]
     comb = math.hypot(fit["sigma_err"], SIGMA_REF_ERR)
@@ -76,11 +76,11 @@ def test_laplace_2d_sigma_against_cases(laplace2d):
 def expected_ratio(R, sigma, sigma_err):
     """omega / omega_Rayleigh(sigma) expected at R, and its standard error.
 
-    CASES.md's two ratios, linear in 1/R (r = 1.115 + 1.60 / R through
+    docs/cases.md's two ratios, linear in 1/R (r = 1.115 + 1.60 / R through
     them), were taken with sigma = 1.96 +- 0.21; Rayleigh's omega goes as
     sqrt(sigma), so with our sigma the same frequencies give r sqrt(1.96 /
     sigma).  Its uncertainty: the two sigmas (delta r / r = delta sigma /
-    2 sigma each: 5.4% and ours), nothing for CASES.md's frequencies, which
+    2 sigma each: 5.4% and ours), nothing for docs/cases.md's frequencies, which
     it quotes without error."""
     (R1, r1), (R2, r2) = RATIO_REF
     slope = (r1 - r2) / (1 / R1 - 1 / R2)
@@ -107,16 +107,16 @@ def _report(d, fit):
 
 
 @pytest.mark.parametrize("k", [0, pytest.param(1, marks=pytest.mark.xfail(
-    strict=True, reason="the R = 12.6 drop runs at 1.42 x Rayleigh against CASES.md's 1.14 +- "
+    strict=True, reason="the R = 12.6 drop runs at 1.42 x Rayleigh against docs/cases.md's 1.14 +- "
     "0.10 (its record is not one damped cosine: the drop yields and sets, and its frequency "
     "moves with round-off); issue 15 is to remove the cause"))])
 def test_rayleigh_2d_period_against_cases(oscillation2d, k):
     """The n = 2 angular frequency of each drop (R = 8.4, 12.6) against
-    CASES.md's small-drop excess over Rayleigh (expected_ratio: its ratios
+    docs/cases.md's small-drop excess over Rayleigh (expected_ratio: its ratios
     brought to our sigma, 1.21 +- 0.07 at R = 8.4 and 1.15 +- 0.07 at
     R = 12.6 for sigma = 2.28 +- 0.13) within two standard errors (its and
     the frequency fit's, sub-window spread included), as the report's
-    CASES.md rows; and the drop is faster than Rayleigh."""
+    docs/cases.md rows; and the drop is faster than Rayleigh."""
     drops, fit = oscillation2d
     d = drops[k]
     r_exp, e_exp = _report(d, fit)
@@ -146,7 +146,7 @@ def test_rayleigh_2d_law(oscillation2d, k):
     "10% of the viscous rate"))])
 def test_rayleigh_2d_damping(oscillation2d, k):
     """The decay rate of the n = 2 mode against the viscous 4 nu / R^2
-    (CASES.md: 'close to') at the report's tolerance, oscillation.DAMPING_TOL
+    (docs/cases.md §3.3: 'close to') at the report's tolerance, oscillation.DAMPING_TOL
     = 30%: the size of the sub-window spread of gamma plus the
     O(gamma/omega)^2 ~ 6% corrections to Lamb's small-viscosity rate at
     this R.  Every drop decays (gamma > 0)."""

@@ -42,7 +42,7 @@ def test_kernel_w_vectorised_and_normalised(name, dim):
 
 
 def test_hyperbolic_outer_derivative():
-    """METHOD.md 5: f' = -3 (2 - R)^2 on the outer branch."""
+    """docs/method.md §5: f' = -3 (2 - R)^2 on the outer branch."""
     R = 1.5
     alpha = 1 / (3 * np.pi)
     assert sph.kernel_dw("hyperbolic", 2, R, 1.0) == pytest.approx(-3 * alpha * (2 - R) ** 2)

@@ -148,8 +148,8 @@ def test_surface_tension_source(tmp_path):
     from pysph_front.validation import collision as C
     from pysph_front.validation import laplace as L
     sig, err, src = C.surface_tension("quick", tmp_path / "collision")
-    if L.SIGMA_2D_COLLISION is None:   # no full-report value: CASES.md's
-        assert (sig, err) == C.SIGMA_CASES and "CASES.md" in src
+    if L.SIGMA_2D_COLLISION is None:   # no full-report value: docs/cases.md's
+        assert (sig, err) == C.SIGMA_CASES and "docs/cases.md" in src
         assert not C.measured_at_settings(src)
     else:                              # the full report's value at the collision settings
         assert (sig, err) == tuple(L.SIGMA_2D_COLLISION[:2])

@@ -109,7 +109,7 @@ def test_header_counts_every_verdict(tmp_path):
                                modules=[fake_module("alpha", rows)],
                                log=lambda s: None).read_text()
     assert ("7 rows: 4 pass, 1 fail, 2 measured (the passes: 2 against a physics law, 1 "
-            "against a claim of the paper or CASES.md, 1 within a regression bound") in text
+            "against a claim of the paper or docs/cases.md, 1 within a regression bound") in text
     assert report.verdict_counts(rows) == (
         {"pass": 4, "fail": 1, "measured": 2}, {"law": 2, "claim": 1, "regression": 1})
 
