@@ -39,7 +39,7 @@ from ..core.errors import STATUS, ParticleError, SnapshotIOError, SphError
 #: the fields a particle file may hold, in the order add_particles takes them
 FIELDS = ("position", "velocity", "mass", "temperature")
 VECTOR_FIELDS = ("position", "velocity")
-#: where a libsph snapshot keeps its positions (io/hdf5_util.h: SNAP_PARTICLES)
+#: where a libsph snapshot keeps its positions (base/hdf5_util.h: SNAP_PARTICLES)
 SNAPSHOT_POSITION = "/Particles/position"
 AXES = "xyz"
 CSV_COLUMNS = {"position": tuple(AXES), "velocity": tuple(f"v{a}" for a in AXES),

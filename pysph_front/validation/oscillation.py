@@ -182,19 +182,39 @@ def rows_for(dim, r):
                         pm(y, e), f"{y - 1:+.0%} ({(y - 1) / e:+.1f} σ)" if e > 0 else "nan",
                         judged(bool(abs(y - 1) <= 2 * e)), LAW))
     if dim == 2:
-        # docs/cases.md's ratios against the drop nearest in radius, with its
-        # sigma (1.96) in Rayleigh's law, so the two frequencies compare
-        for R_ref, ref in REF_RATIOS_2D:
-            d = min(r["drops"], key=lambda d: abs(d["R"] - R_ref))
-            k = math.sqrt(r["sigma"] / laplace.REF_SIGMA_2D[0])
-            ours, err = d["ratio"] * k, d["ratio_err_fit"] * k
+        for R_ref, ref, d, ours, err, ok in reference_comparisons(r):
             rows.append(Row(case, f"ω/ω_Rayleigh with docs/cases.md's σ = 1.96, R = {d['R']:.1f} "
                             f"(nearest to its R = {R_ref})", f"docs/cases.md: {ref}; within 2 "
                             "standard errors", pm(ours, err),
                             f"{ours - ref:+.3f} ({(ours - ref) / err:+.1f} σ)"
-                            if err > 0 else "nan", judged(bool(abs(ours - ref) <= 2 * err)),
-                            CLAIM))
+                            if err > 0 else "nan", judged(ok), CLAIM))
     return rows
+
+
+def _agreement_text(r):
+    """'matched at R = 8.4 (1.32 +- 0.02), not at R = 12.6 (1.54 +- 0.08)'."""
+    parts = {True: [], False: []}
+    for _, _, d, ours, err, ok in reference_comparisons(r):
+        parts[ok].append(f"R = {d['R']:.1f} ({pm(ours, err)})")
+    text = []
+    if parts[True]:
+        text.append("matched at " + ", ".join(parts[True]))
+    if parts[False]:
+        text.append("not matched at " + ", ".join(parts[False]) + " (its row fails)")
+    return ", ".join(text)
+
+
+def reference_comparisons(r):
+    """docs/cases.md's 2D ratios against the drop nearest in radius, with its
+    sigma (1.96) in Rayleigh's law so the two frequencies compare: [(R_ref,
+    ref, drop, our ratio, its error, within 2 standard errors)]."""
+    out = []
+    k = math.sqrt(r["sigma"] / laplace.REF_SIGMA_2D[0])
+    for R_ref, ref in REF_RATIOS_2D:
+        d = min(r["drops"], key=lambda d: abs(d["R"] - R_ref))
+        ours, err = d["ratio"] * k, d["ratio_err_fit"] * k
+        out.append((R_ref, ref, d, ours, err, bool(abs(ours - ref) <= 2 * err)))
+    return out
 
 
 def _figures(out_dir, res):
@@ -286,7 +306,7 @@ def _text(mode, res):
             "**Against docs/cases.md.** ω/ω_R over R = " + ", ".join(
                 f"{d['R']:.1f}: {d['ratio']:.2f}" for d in r2["drops"]) +
             f" (σ = {r2['sigma']:.2f}). docs/cases.md's small-drop excess (1.31 at R = 8.2, 1.245 at "
-            "12.3 with σ = 1.96) is matched at those radii once the same σ is used, but the "
+            "12.3 with σ = 1.96), with the same σ: " + _agreement_text(r2) + "; and the "
             "ratio does not fall towards 1 as R grows, as an interface-width effect would: "
             "the larger drops' first swing is damped much more than their later, smaller "
             "oscillations, which run faster about a slightly set shape, so one damped cosine "

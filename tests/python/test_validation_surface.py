@@ -329,3 +329,34 @@ def test_pair_forces_reproduce_libsph_accelerations(drop):
     np.add.at(acc, j, -F)
     a = drop.field("acceleration")
     assert acc / m[:, None] == pytest.approx(a, abs=1e-10 * np.abs(a).max())
+
+
+def _osc_result(ratios, sigma=2.32):
+    """An oscillation result of 2D drops at R = 8.4, 12.6, 16.8 with these
+    ratios (error 0.02 each)."""
+    drops = [{"R": R, "N": 100, "ratio": q, "ratio_err": 0.02, "ratio_err_fit": 0.02,
+              "omega_R": 0.1, "gamma_visc": 0.01,
+              "fit": {"period": 50.0, "period_err": 1.0, "gamma": 0.01, "gamma_err": 0.001}}
+             for R, q in zip((8.4, 12.6, 16.8), ratios)]
+    return {"sigma": sigma, "drops": drops, "extrapolation": None}
+
+
+def test_oscillation_rows_and_text_follow_the_comparison():
+    """The docs/cases.md rows and the section's sentence about them agree:
+    a ratio off the reference fails its row and the text says not matched."""
+    from pysph_front.validation import oscillation as O
+    k = (2.32 / 1.96) ** 0.5
+    good = _osc_result([1.31 / k, 1.245 / k, 1.3])
+    bad = _osc_result([1.31 / k, 1.54 / k, 1.3])
+    rows = {q: r for q, r in ((r.quantity, r) for r in O.rows_for(2, bad))}
+    ref_rows = [r for q, r in rows.items() if "σ = 1.96" in q]
+    assert [r.verdict for r in ref_rows] == ["pass", "fail"]
+    assert all(r.basis == "claim" for r in ref_rows)
+    assert O._agreement_text(good).startswith("matched at R = 8.4") and "not" not in \
+        O._agreement_text(good)
+    assert "not matched at R = 12.6" in O._agreement_text(bad)
+    # the period rows judge |omega / omega_R - 1| against PERIOD_TOL
+    period = [r for q, r in rows.items() if q.startswith("period")]
+    assert [r.verdict for r in period] == ["fail"] * 3
+    ok = O.rows_for(2, _osc_result([1.05, 0.95, 1.3]))
+    assert [r.verdict for r in ok if r.quantity.startswith("period")] == ["pass", "pass", "fail"]
