@@ -20,6 +20,7 @@ import os
 import numpy as np
 
 from ._native import ffi, lib, text
+from . import tables
 from .errors import STATUS, ParticleError, callback_error_pending, check, make_error, raise_error
 
 _OK = 0
@@ -181,12 +182,8 @@ class SimulationBase:
 
     @staticmethod
     def option_keys():
-        """Option keys."""
-        keys, i = [], 0
-        while (p := lib.sph_option_key(i)) != ffi.NULL:
-            keys.append(text(p))
-            i += 1
-        return keys
+        """Option keys (the same for every simulation: tables.option_keys)."""
+        return tables.option_keys()
 
     def param_info(self, key):
         """(lo, hi, default, description) of parameter ``key``."""
