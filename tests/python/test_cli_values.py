@@ -84,13 +84,20 @@ def test_bad_values_exit_2_with_one_line(here, capsys, argv, words):
     assert files(here) == before            # nothing written, no runs/ folder
 
 
+def line_of(text, start):
+    """The 1-based number of the first line of text that starts with start
+    (the case file's comments may grow: no line number is hard-coded)."""
+    return next(k for k, ln in enumerate(text.splitlines(), 1) if ln.startswith(start))
+
+
 def test_bad_values_in_the_case_file_name_key_and_line(here, capsys):
     text = DROP2D.replace("n = [20, 20]", "n = [6, 6]")
     for old, new, words in (
-            ("H = 2.0", "H = 0.5", ["bad.toml:30: kernel.H = 0.5"]),
-            ("n = [6, 6]", "n = [0, 0]", ["bad.toml:22: particles.n = [0, 0]"]),
+            ("H = 2.0", "H = 0.5", [f"bad.toml:{line_of(text, 'H = ')}: kernel.H = 0.5"]),
+            ("n = [6, 6]", "n = [0, 0]",
+             [f"bad.toml:{line_of(text, 'n = ')}: particles.n = [0, 0]"]),
             ("snapshot_every = 15.0", "snapshot_every = nan",
-             ["bad.toml:52: output.snapshot_every = nan"])):
+             [f"bad.toml:{line_of(text, 'snapshot_every = ')}: output.snapshot_every = nan"])):
         assert old in text, old
         (here / "bad.toml").write_text(text.replace(old, new))
         rc, out, err = sph_main(capsys, "run", "bad.toml", "--steps", "2")
@@ -270,7 +277,9 @@ def test_dry_run_shows_every_value_and_its_source(here, capsys):
     assert rows["t_end"] == ("3", "--t-end")
     assert rows["threads"] == ("1", "--threads")
     assert rows["snapshot_every"] == ("0.5", "--set output.snapshot_every=0.5")
-    assert rows["h"] == ("1", "tiny.toml:29") and rows["n"] == ("[6, 6]", "tiny.toml:22")
+    tiny = (here / "cases" / "tiny.toml").read_text()
+    assert rows["h"] == ("1", f"tiny.toml:{line_of(tiny, 'h = ')}")
+    assert rows["n"] == ("[6, 6]", f"tiny.toml:{line_of(tiny, 'n = ')}")
     assert rows["cfl"] == ("0.25", "default") and rows["dir"] == ('"runs/tiny"', "default")
     assert "g_z" not in rows and "box_min_x" not in rows
     # with a bad value it is the same error as a run, exit 2
