@@ -3,7 +3,7 @@
 
     tools/bench [--quick] [--repeats R] [--steps S] [--threads 1,2]
                 [--sizes drop2d=1e3,1e4 ...] [--cases drop2d,drop3d,elliptical_drop]
-                [--peer pysph] [--json FILE]
+                [--peer pysph] [--peer lammps] [--json FILE]
 
 Runs drop2d (a square block with the default case's physics: hyperbolic
 kernel, vdW with cohesion at H = 2h, viscosity, single-step heat flux,
@@ -39,6 +39,22 @@ elliptical_drop example at the same N, kernel and steps, in the same run
 (tools/bench_peer_pysph.py; see there how start-up and PySPH's code
 generation are kept out of its time), and prints the ratio.
 
+--peer lammps installs the PyPI `lammps` wheel (2025.7, SPH package, with
+the pip `mpich`: the wheel is built with MPI) into build-bench/lammps-venv
+(a minute, no compiling) and times LAMMPS's own SPH shock-tube example
+(shock3d.lmp) as a periodic 40 x 20 x 20 box, N = 16 000, Lucy kernel of
+support h = 4 (250 partners), sph/rhosum + sph/idealgas, dt 0.05, skin 0.5,
+by LAMMPS's own loop time, against libsph on the same case in the same run
+(tools/bench_peer_lammps.py, --lammps-steps steps, --repeats repeats);
+matched: kernel, summation density, ideal gas gamma 1.4, Monaghan
+viscosity (libsph's av_alpha = 0.75 / sqrt(1.4): LAMMPS's sound speed
+lacks the factor gamma), periodic box, masses, energies, one force
+evaluation per step; not matched: LAMMPS keeps a Verlet list (rebuilt when
+needed), libsph searches its cells every step.  T threads are LAMMPS T MPI
+ranks (its SPH styles have no OpenMP variant).  It prints us/particle-step
+of both, the ratio LAMMPS / libsph, and both codes' kinetic and internal
+energies at the end (the same case, not only the same cost).
+
 Absolute times on a shared machine are noisy: compare ratios measured in
 one run, on a quiet machine.  OpenBLAS/MKL threads of numpy are pinned to 1
 here (they would spin on the cores libsph's threads need); libsph itself
@@ -67,6 +83,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 FLAT_WITHIN = 0.25          # drop2d us/p-step, 1e3 .. 1e6, max/min - 1
 SPEEDUP_2 = 1.8             # 2 threads vs 1 on the 1e5 cases
 PEER_RATIO = 10.0           # PySPH time per step / libsph's
+LAMMPS_RATIO = 2.0          # LAMMPS time per particle-step / libsph's (issue 13)
 MEMORY_1E6_2D = 2 * 2**30   # bytes for 1e6 particles in 2D
 
 
@@ -247,8 +264,8 @@ def parse_sizes(items):
 
 # ---- verdicts -------------------------------------------------------------------
 
-def verdicts(rows, peer_rows):
-    """The issue's targets, each as (name, measured text, met?)."""
+def verdicts(rows, peer_rows, lammps_rows=()):
+    """The issues' targets, each as (name, measured text, met?)."""
     out = []
     one = [r for r in rows if r["case"] == "drop2d" and r["threads"] == 1]
     if len(one) >= 2:
@@ -273,6 +290,11 @@ def verdicts(rows, peer_rows):
                         if p.get("per_evaluation") else "")
             out.append((f"elliptical_drop vs PySPH, {p['threads']} thread(s): >= {PEER_RATIO:g}x",
                         f"{p['per_step']:.1f}x per step{per_eval}", p["per_step"] >= PEER_RATIO))
+    for p in lammps_rows:
+        if p["code"] == "ratio":
+            out.append((f"shock3d vs LAMMPS, {p['threads']} thread(s)/rank(s): "
+                         f">= {LAMMPS_RATIO:g}x", f"{p['per_particle_step']:.2f}x per "
+                         "particle-step", p["per_particle_step"] >= LAMMPS_RATIO))
     return out
 
 
@@ -308,10 +330,13 @@ def main(argv=None):
     ap.add_argument("--build", help="libsph build folder holding pysph_front (default: "
                     "an installed pysph_front, else build/)")
     ap.add_argument("--json", help="write the rows, verdicts and machine as JSON here")
-    ap.add_argument("--peer", choices=["pysph"], help="also time a peer code")
+    ap.add_argument("--peer", choices=["pysph", "lammps"], action="append", default=[],
+                    help="also time a peer code (repeatable)")
     ap.add_argument("--memory-probe", nargs=2, metavar=("CASE", "N"), help=argparse.SUPPRESS)
     ap.add_argument("--peer-steps", type=int, default=200,
-                    help="timed steps of the peer comparison (at most 1090)")
+                    help="timed steps of the PySPH comparison (at most 1090)")
+    ap.add_argument("--lammps-steps", type=int, default=50,
+                    help="timed steps of the LAMMPS comparison (per repeat)")
     args = ap.parse_args(argv)
     sph = import_front(args.build)
     if args.memory_probe:
@@ -345,7 +370,7 @@ def main(argv=None):
             rows += run_case(sph, case, build, n_real, threads, args.repeats, args.steps,
                              args.seconds, log, memory_per_particle(case, n_real, args.build))
     peer_rows = []
-    if args.peer == "pysph":
+    if "pysph" in args.peer:
         import bench_peer_pysph as peer
         python = peer.ensure_pysph()
         log("")
@@ -358,14 +383,30 @@ def main(argv=None):
             log(peer.format_row(r))
         for line in peer.describe(peer_rows):
             log(line)
+    lammps_rows = []
+    if "lammps" in args.peer:
+        import bench_peer_lammps as lmp
+        info = lmp.ensure_lammps()
+        log("")
+        log(f"shock3d against LAMMPS {info['version']}'s SPH package (MPI "
+            f"{'yes' if info['mpi'] else 'no'}), {args.lammps_steps} steps "
+            "(tools/bench_peer_lammps.py):")
+        lammps_rows = lmp.run(threads, steps=args.lammps_steps, repeats=args.repeats,
+                              build=args.build, info=info)
+        log(lmp.HEADER)
+        for r in lammps_rows:
+            log(lmp.format_row(r))
+        for line in lmp.describe(lammps_rows):
+            log(line)
     log("")
-    met = verdicts(rows, peer_rows)
+    met = verdicts(rows, peer_rows, lammps_rows)
     for name, value, ok in met:
         log(f"{'MET ' if ok else 'MISS'}  {name}: {value}")
     log(f"bench: {time.perf_counter() - t0:.0f} s")
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(
             {"machine": mach, "args": vars(args), "rows": rows, "peer": peer_rows,
+             "peer_lammps": lammps_rows,
              "targets": [dict(name=n, value=v, met=ok) for n, v, ok in met]}, indent=2) + "\n")
     return 0
 
