@@ -1,7 +1,9 @@
 /*
  * test_neighbours.c - the cell lists find exactly the pairs brute force
  * finds, each unordered pair once, in 1, 2 and 3D, with open boundaries and
- * with periodic images (halos); the only O(N^2) loop of the project.
+ * with periodic images (halos), also when neighbour cells whose bounding
+ * box lies beyond the radius are skipped (as the density pass does); the
+ * only O(N^2) loop of the project.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -57,11 +59,43 @@ static double min_image_r2(double *const *x, int dim, size_t a, size_t b, const 
     return r2;
 }
 
+/* Squared distance from particle i to cell nc's bounding box. */
+static double box_gap2(const neighbour_grid *g, size_t nc, double *const *x, size_t i)
+{
+    double s = 0.0;
+    for (int d = 0; d < g->dim; d++) {
+        const double lo = g->cell_lo[d][nc], hi = g->cell_hi[d][nc], v = x[d][i];
+        const double gap = v > hi ? v - hi : v < lo ? lo - v : 0.0;
+        s += gap * gap;
+    }
+    return s;
+}
+
+/* Each cell's box is the tightest around its particles. */
+static void check_boxes(const neighbour_grid *g, double *const *x)
+{
+    size_t bad = 0;
+    for (size_t cell = 0; cell < g->ncells; cell++)
+        for (int d = 0; d < g->dim; d++) {
+            double lo = HUGE_VAL, hi = -HUGE_VAL;
+            for (size_t u = g->cell_start[cell]; u < g->cell_start[cell + 1]; u++) {
+                lo = fmin(lo, x[d][g->order[u]]);
+                hi = fmax(hi, x[d][g->order[u]]);
+            }
+            bad += lo != g->cell_lo[d][cell] || hi != g->cell_hi[d][cell];
+        }
+    CHECK_MSG(bad == 0, "%zu cell box bounds are not their particles' extremes", bad);
+}
+
 /* Every unordered pair (i, j) with i in a cell and j in the same cell
  * (after i) or in one of its forward neighbour cells, serially - the
- * visiting order of the density pass - skipping halo-halo pairs. */
-static void visit_grid_pairs(const neighbour_grid *g, size_t n_owned, pair_count *c)
+ * visiting order of the density pass - skipping halo-halo pairs; with
+ * prune, also the neighbour cells whose box is at least the radius away
+ * (how many: the result). */
+static size_t visit_grid_pairs(const neighbour_grid *g, size_t n_owned, pair_count *c,
+                               int prune)
 {
+    size_t skipped = 0;
     for (size_t cell = 0; cell < g->ncells; cell++) {
         const size_t b0 = g->cell_start[cell], b1 = g->cell_start[cell + 1];
         for (size_t u = b0; u < b1; u++) {
@@ -73,6 +107,10 @@ static void visit_grid_pairs(const neighbour_grid *g, size_t n_owned, pair_count
             }
             for (int s = 0; s < g->cell_nnbr[cell]; s++) {
                 const size_t nc = g->cell_nbr[cell * SPH_HALF_STENCIL_MAX + (size_t)s];
+                if (prune && box_gap2(g, nc, c->x, i) >= c->radius2) {
+                    skipped++;
+                    continue;
+                }
                 for (size_t w = g->cell_start[nc]; w < g->cell_start[nc + 1]; w++) {
                     const size_t j = g->order[w];
                     if (i < n_owned || j < n_owned)
@@ -81,6 +119,7 @@ static void visit_grid_pairs(const neighbour_grid *g, size_t n_owned, pair_count
             }
         }
     }
+    return skipped;
 }
 
 static void run_case(int dim, size_t n, unsigned periodic, gsl_rng *rng)
@@ -118,24 +157,29 @@ static void run_case(int dim, size_t n, unsigned periodic, gsl_rng *rng)
     size_t *owner = malloc(sim->n_total * sizeof *owner);
     for (size_t i = 0; i < sim->n_total; i++)
         owner[i] = i < n ? i : sim->halo_src[i - n];
-    pair_count c = {n, radius * radius, dim, sim->pa.x, owner,
-                    calloc(n * n, sizeof(unsigned)), 0};
-    visit_grid_pairs(&sim->grid, n, &c);
-    size_t mismatches = 0, pairs = 0;
-    for (size_t a = 0; a < n; a++)
-        for (size_t b = 0; b < n; b++) {
-            if (a == b)
-                continue;
-            unsigned want = min_image_r2(sim->pa.x, dim, a, b, L) < radius * radius;
-            pairs += want;
-            if (c.count[a * n + b] != want)
-                mismatches++;
-        }
-    CHECK_MSG(mismatches == 0, "dim %d periodic %u: %zu of %zu pair counts differ", dim, periodic,
-              mismatches, pairs);
-    CHECK_MSG(pairs > 10 * n / 2, "dim %d: the test must have many pairs (%zu)", dim, pairs);
-    CHECK(c.visited_bad == 0);
-    free(c.count);
+    check_boxes(&sim->grid, sim->pa.x);
+    for (int prune = 0; prune <= 1; prune++) {
+        pair_count c = {n, radius * radius, dim, sim->pa.x, owner,
+                        calloc(n * n, sizeof(unsigned)), 0};
+        size_t skipped = visit_grid_pairs(&sim->grid, n, &c, prune);
+        size_t mismatches = 0, pairs = 0;
+        for (size_t a = 0; a < n; a++)
+            for (size_t b = 0; b < n; b++) {
+                if (a == b)
+                    continue;
+                unsigned want = min_image_r2(sim->pa.x, dim, a, b, L) < radius * radius;
+                pairs += want;
+                if (c.count[a * n + b] != want)
+                    mismatches++;
+            }
+        CHECK_MSG(mismatches == 0, "dim %d periodic %u prune %d: %zu of %zu pair counts differ",
+                  dim, periodic, prune, mismatches, pairs);
+        /* the pruned visit must have skipped cells, or it tested nothing */
+        CHECK_MSG(!prune || dim == 1 || skipped > 0, "dim %d: no cell was skipped", dim);
+        CHECK_MSG(pairs > 10 * n / 2, "dim %d: the test must have many pairs (%zu)", dim, pairs);
+        CHECK(c.visited_bad == 0);
+        free(c.count);
+    }
     free(owner);
     free(pos);
     free(m);

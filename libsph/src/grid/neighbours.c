@@ -1,7 +1,8 @@
 /*
  * neighbours.c - cell lists: sort particles by cell key (stable radix sort,
  * O(N)), list the occupied cells, and link each cell to its occupied
- * neighbours in the forward half stencil through a hash of cell keys.
+ * neighbours in the forward half stencil through a hash of cell keys;
+ * each cell's bounding box.
  */
 #include <math.h>
 #include <stdio.h>
@@ -38,6 +39,10 @@ void grid_free(neighbour_grid *g)
     free(g->cell_start);
     free(g->cell_nnbr);
     free(g->cell_nbr);
+    for (int d = 0; d < 3; d++) {
+        free(g->cell_lo[d]);
+        free(g->cell_hi[d]);
+    }
     free(g->hash);
     free(g->radix_count);
     memset(g, 0, sizeof *g);
@@ -79,7 +84,15 @@ static int grow_cells(neighbour_grid *g, size_t ncells)
     if (nn) g->cell_nnbr = nn;
     size_t *nb = realloc(g->cell_nbr, cap * SPH_HALF_STENCIL_MAX * sizeof *nb);
     if (nb) g->cell_nbr = nb;
-    if (!s || !nn || !nb)
+    int box_ok = 1;
+    for (int d = 0; d < g->dim; d++) {
+        double *lo = realloc(g->cell_lo[d], cap * sizeof *lo);
+        if (lo) g->cell_lo[d] = lo;
+        double *hi = realloc(g->cell_hi[d], cap * sizeof *hi);
+        if (hi) g->cell_hi[d] = hi;
+        box_ok &= lo != NULL && hi != NULL;
+    }
+    if (!s || !nn || !nb || !box_ok)
         return SPH_ERR_NOMEM;
     g->cells_cap = cap;
     return SPH_OK;
@@ -314,6 +327,18 @@ int grid_build(neighbour_grid *g, int dim, size_t n, double *const x[3],
             g->cell_start[++c] = k;
     g->cell_start[ncells] = n;
     g->ncells = ncells;
+    GRID_PRAGMA(omp parallel for schedule(static) num_threads(nt))
+    for (size_t cc = 0; cc < ncells; cc++)
+        for (int d = 0; d < dim; d++) {
+            double lo = g->sx[d][g->cell_start[cc]], hi = lo;
+            for (size_t k = g->cell_start[cc] + 1; k < g->cell_start[cc + 1]; k++) {
+                double v = g->sx[d][k];
+                if (v < lo) lo = v;
+                if (v > hi) hi = v;
+            }
+            g->cell_lo[d][cc] = lo;
+            g->cell_hi[d][cc] = hi;
+        }
 
     rc = build_hash(g);
     if (rc)

@@ -7,7 +7,9 @@
  * bounding box and sorted by a stable radix sort; only occupied cells exist,
  * so a few particles far away cost nothing.  Each occupied cell knows its
  * occupied cells in the forward half of the stencil (1 in 1D, 4 in 2D,
- * 13 in 3D), so a pass visits each unordered pair exactly once.
+ * 13 in 3D), so a pass visits each unordered pair exactly once, and the
+ * bounding box of its particles, so a pass can skip a neighbour cell that
+ * lies wholly beyond the interaction radius of a particle.
  */
 #ifndef SPH_NEIGHBOURS_H
 #define SPH_NEIGHBOURS_H
@@ -37,6 +39,8 @@ typedef struct neighbour_grid {
     size_t *cell_start;      /* ncells + 1 offsets into order             */
     int *cell_nnbr;          /* forward neighbours of each cell           */
     size_t *cell_nbr;        /* SPH_HALF_STENCIL_MAX per cell              */
+    double *cell_lo[3];      /* per cell: the smallest and largest         */
+    double *cell_hi[3];      /* coordinate of its particles on each axis   */
     /* scratch */
     uint64_t *tmp_key;
     size_t *tmp_idx;

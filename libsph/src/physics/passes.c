@@ -320,7 +320,8 @@ static int pass_fields(pass_ctx *c, pass_kind kind, pass_out *o, double **f[])
 
 /* The density pass over cells c0 .. c1 - 1: for each particle, the
  * candidates of its own cell (after it) and of the forward neighbour cells
- * are scanned in chunks of contiguous sorted positions; the scan keeps the
+ * within r_max of it (cell_gap2) are scanned in chunks of contiguous sorted
+ * positions; the scan keeps the
  * slots closer than r_max without a branch (most candidates are beyond
  * r_max, and a data-dependent branch there mispredicts), then density_pair
  * runs on the kept ones in the same order. */
@@ -361,6 +362,25 @@ PAIR_INLINE void density_range(const neighbour_grid *g, pass_ctx *c, size_t i,
     }
 }
 
+/* The squared distance from xi to the bounding box of cell nc's particles.
+ * It is computed with the same operations as a pair's r2 on gaps no longer
+ * than the pair's |dx| (rounding is monotone), so it never exceeds the r2
+ * of any particle of the cell: a cell with gap2 >= r_max^2 holds no pair of
+ * xi, and skipping it changes neither the pairs nor their order.  It pays
+ * in 3D, where much of the corner and edge cells of the stencil lies
+ * beyond r_max. */
+PAIR_INLINE double cell_gap2(const neighbour_grid *g, size_t nc, const double xi[3],
+                             const int dim)
+{
+    double s = 0.0;
+    for (int d = 0; d < dim; d++) {
+        const double lo = g->cell_lo[d][nc], hi = g->cell_hi[d][nc];
+        const double gap = xi[d] > hi ? xi[d] - hi : xi[d] < lo ? lo - xi[d] : 0.0;
+        s += gap * gap;
+    }
+    return s;
+}
+
 PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *shared, size_t c0,
                                size_t c1, const int dim)
 {
@@ -388,8 +408,9 @@ PAIR_INLINE void density_cells(const neighbour_grid *g, pass_ctx *shared, size_t
             i_sums si = {0};
             density_range(g, c, i, xi, u + 1, b1, &si, dim);
             for (int s = 0; s < g->cell_nnbr[cell]; s++)
-                density_range(g, c, i, xi, g->cell_start[nbr[s]], g->cell_start[nbr[s] + 1],
-                              &si, dim);
+                if (cell_gap2(g, nbr[s], xi, dim) < c->r2max)
+                    density_range(g, c, i, xi, g->cell_start[nbr[s]],
+                                  g->cell_start[nbr[s] + 1], &si, dim);
             density_flush(c, i, &si, dim);
         }
     }
