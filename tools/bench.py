@@ -78,6 +78,7 @@ import numpy as np  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
+from bench_front import import_front  # noqa: E402
 
 #: the targets of issue 6
 FLAT_WITHIN = 0.25          # drop2d us/p-step, 1e3 .. 1e6, max/min - 1
@@ -85,18 +86,6 @@ SPEEDUP_2 = 1.8             # 2 threads vs 1 on the 1e5 cases
 PEER_RATIO = 10.0           # PySPH time per step / libsph's
 LAMMPS_RATIO = 2.0          # LAMMPS time per particle-step / libsph's (issue 13)
 MEMORY_1E6_2D = 2 * 2**30   # bytes for 1e6 particles in 2D
-
-
-def import_front(build=None):
-    """pysph_front from the environment, else from the build tree."""
-    if build:
-        sys.path.insert(0, str(pathlib.Path(build).resolve()))
-    try:
-        import pysph_front
-    except ImportError:
-        sys.path.insert(0, str(ROOT / "build"))
-        import pysph_front
-    return pysph_front
 
 
 def rss_bytes():
@@ -338,7 +327,7 @@ def main(argv=None):
     ap.add_argument("--lammps-steps", type=int, default=50,
                     help="timed steps of the LAMMPS comparison (per repeat)")
     args = ap.parse_args(argv)
-    sph = import_front(args.build)
+    sph = import_front(args.build, env=None)
     if args.memory_probe:
         memory_probe(sph, args.memory_probe[0], int(float(args.memory_probe[1])))
         return 0

@@ -101,6 +101,8 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))       # bench_front, also under python -P
+from bench_front import import_front  # noqa: E402
 VENV = ROOT / "build-bench" / "lammps-venv"
 INSTALL_LOG = ROOT / "build-bench" / "lammps-install.log"
 LAMMPS_SPEC = "lammps[mpi]"
@@ -264,19 +266,6 @@ def run_lammps(info, venv, ranks, steps):
 
 
 # ---- libsph -------------------------------------------------------------------
-
-def import_front(build=None):
-    """pysph_front from `build` (or $LIBSPH_BUILD), else as importable, else ROOT/build."""
-    build = build or os.environ.get("LIBSPH_BUILD")
-    if build:
-        sys.path.insert(0, str(pathlib.Path(build).resolve()))
-    try:
-        import pysph_front
-    except ImportError:
-        sys.path.insert(0, str(ROOT / "build"))
-        import pysph_front
-    return pysph_front
-
 
 def case_arrays():
     """Positions (N x 3), masses and temperatures T = (gamma - 1) e (k = 1)."""

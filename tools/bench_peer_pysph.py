@@ -119,6 +119,8 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))       # bench_front, also under python -P
+from bench_front import import_front  # noqa: E402
 VENV = ROOT / "build-bench" / "pysph-venv"
 WORK = ROOT / "build-bench" / "pysph-work"          # HOME (compile cache) and run dirs
 INSTALL_LOG = ROOT / "build-bench" / "pysph-install.log"
@@ -353,26 +355,6 @@ def time_pysph(threads, steps, repeats=3, s1=10, nx=CASE_NX, python=None, extra=
 
 
 # ---- libsph ---------------------------------------------------------------
-
-def import_front(build=None):
-    """pysph_front: from `build` (or $LIBSPH_BUILD) when given, else as
-    importable, else from ROOT/build."""
-    build = build or os.environ.get("LIBSPH_BUILD")
-    if build:
-        path = str(pathlib.Path(build).resolve())
-        if "pysph_front" in sys.modules:
-            have = pathlib.Path(sys.modules["pysph_front"].__file__).resolve()
-            if not str(have).startswith(path + os.sep):
-                raise RuntimeError(f"pysph_front is already imported from {have}, not {path}")
-        sys.path.insert(0, path)
-    else:
-        try:
-            import pysph_front  # noqa: F401
-        except ImportError:
-            sys.path.insert(0, str(ROOT / "build"))
-    import pysph_front
-    return pysph_front
-
 
 def libsph_overrides(nx=CASE_NX, sets=()):
     """load_case overrides: PySPH's resolution for nx != 40 (dx = 1/nx,
