@@ -88,6 +88,15 @@ LAMMPS_RATIO = 2.0          # LAMMPS time per particle-step / libsph's (issue 13
 MEMORY_1E6_2D = 2 * 2**30   # bytes for 1e6 particles in 2D
 
 
+def log_peer_rows(peer, rows, log):
+    """A peer module's table (its HEADER, format_row, describe) of its rows."""
+    log(peer.HEADER)
+    for r in rows:
+        log(peer.format_row(r))
+    for line in peer.describe(rows):
+        log(line)
+
+
 def rss_bytes():
     with open("/proc/self/status") as f:
         for line in f:
@@ -367,11 +376,7 @@ def main(argv=None):
             f"(tools/bench_peer_pysph.py):")
         peer_rows = peer.run(threads, steps=args.peer_steps, repeats=args.repeats,
                              build=args.build, python=python)
-        log(peer.HEADER)
-        for r in peer_rows:
-            log(peer.format_row(r))
-        for line in peer.describe(peer_rows):
-            log(line)
+        log_peer_rows(peer, peer_rows, log)
     lammps_rows = []
     if "lammps" in args.peer:
         import bench_peer_lammps as lmp
@@ -382,11 +387,7 @@ def main(argv=None):
             "(tools/bench_peer_lammps.py):")
         lammps_rows = lmp.run(threads, steps=args.lammps_steps, repeats=args.repeats,
                               build=args.build, info=info)
-        log(lmp.HEADER)
-        for r in lammps_rows:
-            log(lmp.format_row(r))
-        for line in lmp.describe(lammps_rows):
-            log(line)
+        log_peer_rows(lmp, lammps_rows, log)
     log("")
     met = verdicts(rows, peer_rows, lammps_rows)
     for name, value, ok in met:

@@ -2,23 +2,11 @@
 the atheris target tests/fuzz/fuzz_case.py found, tests/fuzz/crashes/case)
 replayed through the fuzz target's own check: only pysph_front's documented
 exceptions (SphError and subclasses) may escape."""
-import importlib.util
-import pathlib
-
 import pytest
 
-from conftest import ROOT
+from conftest import fuzz_inputs, fuzz_target
 
-FUZZ = ROOT / "tests" / "fuzz"
-INPUTS = sorted(p for kind in ("corpus", "crashes") for p in (FUZZ / kind / "case").glob("*")
-                if p.is_file())
-
-
-def _target():
-    spec = importlib.util.spec_from_file_location("fuzz_case", FUZZ / "fuzz_case.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+INPUTS = fuzz_inputs("case")
 
 
 def test_there_are_inputs():
@@ -28,4 +16,5 @@ def test_there_are_inputs():
 @pytest.mark.parametrize("path", INPUTS, ids=[p.parent.parent.name[0] + ":" + p.name[:24]
                                               for p in INPUTS])
 def test_replay(path, tmp_path):
-    assert _target().check_one(path.read_bytes(), str(tmp_path)) in ("ran", "refused", "large")
+    outcome = fuzz_target("fuzz_case").check_one(path.read_bytes(), str(tmp_path))
+    assert outcome in ("ran", "refused", "large")

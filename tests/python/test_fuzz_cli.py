@@ -3,27 +3,15 @@ finding of tests/fuzz/fuzz_cli.py kept in tests/fuzz/crashes/cli) replayed
 through the fuzz target's own check: no exception escapes cli.main, no
 traceback, exit status 0, 1, 2 or 130.  Each input runs in its own copy of
 the target's scratch folder (tiny cases, a seed run)."""
-import importlib.util
 import json
 import shutil
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, fuzz_inputs, fuzz_target
 
-FUZZ = ROOT / "tests" / "fuzz"
-INPUTS = sorted(p for kind in ("corpus", "crashes") for p in (FUZZ / kind / "cli").glob("*")
-                if p.is_file())
-
-
-def _target():
-    spec = importlib.util.spec_from_file_location("fuzz_cli", FUZZ / "fuzz_cli.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-TARGET = _target()
+INPUTS = fuzz_inputs("cli")
+TARGET = fuzz_target("fuzz_cli")
 
 
 @pytest.fixture(scope="module")
