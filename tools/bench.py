@@ -369,6 +369,8 @@ def main(argv=None):
     ap.add_argument("--mpi-steps", type=int, default=3, help="--mpi: timed steps per run")
     ap.add_argument("--mpi-sizes", nargs="*", help="--mpi: drop3d=N drop2d=N (1e5, 1e6)")
     ap.add_argument("--mpi-ranks", type=int, default=2, help="--mpi: MPI processes")
+    ap.add_argument("--mpi-rounds", type=int, default=3,
+                    help="--mpi: rounds of all runs, interleaved (medians of their ratios)")
     ap.add_argument("--deterministic", action="store_true",
                     help="time option deterministic off against on instead "
                          "(tools/bench_determ.py)")
@@ -387,10 +389,11 @@ def main(argv=None):
         return 0
     if args.mpi:
         import bench_mpi
-        mpi_rows = bench_mpi.run(args)
+        mpi_rows, speedups = bench_mpi.run(args)
         if args.json:
             pathlib.Path(args.json).write_text(json.dumps(
-                {"machine": machine(), "args": vars(args), "mpi": mpi_rows}, indent=2) + "\n")
+                {"machine": machine(), "args": vars(args), "mpi": mpi_rows,
+                 "mpi_speedups": speedups}, indent=2) + "\n")
         return 0
     sph = import_front(args.build, env=None)
     if args.memory_probe:

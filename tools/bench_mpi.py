@@ -1,6 +1,7 @@
 """tools/bench --mpi: libsph on MPI processes against one process.
 
-    tools/bench --mpi [--mpi-steps 3] [--mpi-sizes drop3d=1e5 drop2d=1e6]
+    tools/bench --mpi [--mpi-steps 3] [--mpi-rounds 3]
+                      [--mpi-sizes drop3d=1e5 drop2d=1e6]
                       [--mpi-ranks 2] [--build DIR] [--json FILE]
 
 For each size (default: bench's drop3d at 1e5 and drop2d at 1e6 particles,
@@ -17,10 +18,25 @@ images), the bytes it sent, its seconds inside the library's MPI calls
 (waiting for the others included) and the work imbalance (max over mean
 of the pair work, sph_mpi_get_stats).
 
+Then the machine's ceiling: R copies of the one process x 1 thread run,
+started at once as independent programs (no MPI, no halos, no messages).
+Each copy's median seconds per step against the run alone gives what R
+busy cores deliver here, R t_alone / t_copies: the most R processes could
+gain, whatever the decomposition (on a virtual machine whose cores share a
+physical core's units, or the memory bandwidth, it is well below R).  The
+MPI run's speed-up over that ceiling is its parallel efficiency on this
+machine.
+
+All of it runs --mpi-rounds times, interleaved, and the summary gives per
+block the median over the rounds of each round's own ratios (with their
+range): a virtual machine's host changes its speed by up to 2x over
+minutes, so ratios are taken between runs of one round only.
+
 The machine's load average is printed before and after each run: on a
 machine other work shares, a speed-up says how the processes shared what
 they got, not what free cores would give.
 """
+import concurrent.futures
 import json
 import os
 import pathlib
@@ -118,6 +134,25 @@ def launch(script, args, processes, threads, build, tag):
     return json.loads(lines[0][len(tag) + 1:]), load, proc
 
 
+def _ceiling(case, n, copies, steps, build, log):
+    """`copies` independent 1 process x 1 thread runs of the same block,
+    started together: (the copies' rows, or None when one failed)."""
+    with concurrent.futures.ThreadPoolExecutor(copies) as pool:
+        results = list(pool.map(
+            lambda _: launch("bench_mpi.py", [case, n, 1, steps], 1, 1, build, "BENCH_MPI"),
+            range(copies)))
+    rows = []
+    for row, load, proc in results:
+        if row is None:
+            log(f"  {case} {copies} copies at once: failed (exit {proc.returncode}): "
+                f"{proc.stderr[-1500:]}")
+            return None
+        row["load"] = load
+        row["s_per_step"] = statistics.median(s["wall_s"] for s in row["steps"])
+        rows.append(row)
+    return rows
+
+
 def _run(case, n, processes, threads, steps, build, log):
     row, load, proc = launch("bench_mpi.py", [case, n, threads, steps], processes, threads,
                              build, "BENCH_MPI")
@@ -132,8 +167,85 @@ def _run(case, n, processes, threads, steps, build, log):
     return row
 
 
+def _round(case, n, ranks, steps, build, log):
+    """One round on one block: 1 x 1, 1 x 2, R x 1 and the R copies, back to
+    back.  Returns its rows."""
+    rows, base = [], None
+    for processes, threads in ((1, 1), (1, 2), (ranks, 1)):
+        row = _run(case, n, processes, threads, steps, build, log)
+        if row is None:
+            continue
+        rows.append(row)
+        base = row["s_per_step"] if (processes, threads) == (1, 1) else base
+        speed = f"{base / row['s_per_step']:.2f}x" if base else "-"
+        log(f"  {case} n={row['n']}: {processes} process(es) x {threads} thread(s): "
+            f"{row['s_per_step']:.3f} s/step ({speed} of 1 x 1; CPU "
+            f"{row['cpu_s_per_step']:.3f} s/step), init {row['init_s']:.1f} s, "
+            f"load {row['load'][0]:.1f} -> {row['load'][1]:.1f}")
+        if processes > 1:
+            for k, step in enumerate(row["steps"]):
+                per = "; ".join(
+                    f"p{q}: {p['owned']} own, {p['halos']} halos, "
+                    f"{p['bytes_sent'] / 1e6:.2f} MB in {p['mpi_calls']} calls, "
+                    f"{p['comm_seconds']:.3f} s MPI"
+                    for q, p in enumerate(step["processes"]))
+                log(f"    step {k + 1}: {step['wall_s']:.3f} s, imbalance "
+                    f"{step['imbalance']:.3f}; {per}")
+    if ranks > 1 and base:
+        copies = _ceiling(case, n, ranks, steps, build, log)
+        if copies:
+            each = statistics.median(c["s_per_step"] for c in copies)
+            ceiling = ranks * base / each
+            mpi = next((r for r in rows if r.get("processes") == ranks), None)
+            rows.append({"case": case, "n": copies[0]["n"], "copies": ranks,
+                         "s_per_step_each": each, "ceiling": ceiling,
+                         "mpi_efficiency": (base / mpi["s_per_step"] / ceiling
+                                            if mpi else None),
+                         "runs": copies})
+            eff = (f"; the {ranks}-process run reaches {100 * rows[-1]['mpi_efficiency']:.0f}%"
+                   f" of it" if mpi else "")
+            log(f"  {case} n={copies[0]['n']}: {ranks} independent copies of 1 x 1 at "
+                f"once: {each:.3f} s/step each, so {ranks} busy cores give {ceiling:.2f}x "
+                f"one (the ceiling){eff}; load {copies[0]['load'][0]:.1f} -> "
+                f"{copies[0]['load'][1]:.1f}")
+    return rows
+
+
+def speedups(rows, ranks):
+    """Per block, the medians over the rounds of each round's own ratios
+    against its 1 x 1 run: {case: {"1x2": ..., "Rx1": ..., "ceiling": ...,
+    "efficiency": ..., "rounds": k}} (a ratio inside one round is measured
+    minutes apart at most; the host's speed drifts by more between rounds)."""
+    out = {}
+    for case in dict.fromkeys(r["case"] for r in rows):
+        per = {}
+        for r in rows:
+            if r["case"] != case:
+                continue
+            per.setdefault(r["round"], {})[
+                "copies" if "copies" in r else f"{r['processes']}x{r['threads']}"] = r
+        ratios = {"1x2": [], "Rx1": [], "ceiling": [], "efficiency": []}
+        for rnd in per.values():
+            base = rnd.get("1x1")
+            if not base:
+                continue
+            if "1x2" in rnd:
+                ratios["1x2"].append(base["s_per_step"] / rnd["1x2"]["s_per_step"])
+            if f"{ranks}x1" in rnd:
+                ratios["Rx1"].append(base["s_per_step"] / rnd[f"{ranks}x1"]["s_per_step"])
+            if "copies" in rnd:
+                ratios["ceiling"].append(rnd["copies"]["ceiling"])
+                if rnd["copies"]["mpi_efficiency"] is not None:
+                    ratios["efficiency"].append(rnd["copies"]["mpi_efficiency"])
+        out[case] = {k: (statistics.median(v) if v else None) for k, v in ratios.items()}
+        out[case]["spread"] = {k: [min(v), max(v)] for k, v in ratios.items() if v}
+        out[case]["rounds"] = len(per)
+    return out
+
+
 def run(args, log=print):
-    """The --mpi benchmark (args: bench's parsed arguments).  Returns the rows."""
+    """The --mpi benchmark (args: bench's parsed arguments).  Returns (the
+    rows, the speed-ups' medians over the rounds)."""
     sizes = {} if args.mpi_sizes else dict(DEFAULT_SIZES)
     for item in args.mpi_sizes or []:
         case, _, n = item.partition("=")
@@ -142,32 +254,28 @@ def run(args, log=print):
         sizes[case] = int(float(n))
     ranks = args.mpi_ranks
     log(f"MPI: {ranks} processes x 1 thread against 1 process x 1 and x 2 threads, "
-        f"{args.mpi_steps} timed steps each; {os.cpu_count()} cores, load "
-        f"{os.getloadavg()[0]:.1f}")
+        f"{args.mpi_steps} timed steps each, {args.mpi_rounds} round(s); "
+        f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}")
     rows = []
-    for case, n in sizes.items():
-        base = None
-        for processes, threads in ((1, 1), (1, 2), (ranks, 1)):
-            row = _run(case, n, processes, threads, args.mpi_steps, args.build, log)
-            if row is None:
-                continue
-            rows.append(row)
-            base = row["s_per_step"] if (processes, threads) == (1, 1) else base
-            speed = f"{base / row['s_per_step']:.2f}x" if base else "-"
-            log(f"  {case} n={row['n']}: {processes} process(es) x {threads} thread(s): "
-                f"{row['s_per_step']:.3f} s/step ({speed} of 1 x 1; CPU "
-                f"{row['cpu_s_per_step']:.3f} s/step), init {row['init_s']:.1f} s, "
-                f"load {row['load'][0]:.1f} -> {row['load'][1]:.1f}")
-            if processes > 1:
-                for k, step in enumerate(row["steps"]):
-                    per = "; ".join(
-                        f"p{q}: {p['owned']} own, {p['halos']} halos, "
-                        f"{p['bytes_sent'] / 1e6:.2f} MB in {p['mpi_calls']} calls, "
-                        f"{p['comm_seconds']:.3f} s MPI"
-                        for q, p in enumerate(step["processes"]))
-                    log(f"    step {k + 1}: {step['wall_s']:.3f} s, imbalance "
-                        f"{step['imbalance']:.3f}; {per}")
-    return rows
+    for k in range(args.mpi_rounds):
+        log(f"round {k + 1} of {args.mpi_rounds}")
+        for case, n in sizes.items():
+            for row in _round(case, n, ranks, args.mpi_steps, args.build, log):
+                row["round"] = k
+                rows.append(row)
+    summary = speedups(rows, ranks)
+    log("medians over the rounds (each ratio against its own round's 1 x 1; min - max):")
+    for case, s in summary.items():
+        def fmt(key):
+            if s[key] is None:
+                return "-"
+            lo, hi = s["spread"][key]
+            return f"{s[key]:.2f}x ({lo:.2f}-{hi:.2f})" if key != "efficiency" else \
+                f"{100 * s[key]:.0f}% ({100 * lo:.0f}-{100 * hi:.0f}%)"
+        log(f"  {case}: 1 x 2 threads {fmt('1x2')}; {ranks} x 1 processes {fmt('Rx1')}; "
+            f"ceiling ({ranks} independent copies) {fmt('ceiling')}; the processes' share "
+            f"of the ceiling {fmt('efficiency')}; {s['rounds']} round(s)")
+    return rows, summary
 
 
 if __name__ == "__main__":

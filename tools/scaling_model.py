@@ -24,6 +24,9 @@ core each):
   a     the cost of a halo particle against an owned one (from the
         2-process run: the busiest process's CPU time against c n; an upper
         bound, as the CPU time includes OpenMPI polling while it waits);
+        c from the bench's independent copies of the 1-process run when
+        the file has them (every core busy, as in the 2-process run), and
+        c and a are the medians over the bench's rounds;
   m, b  MPI calls and bytes sent per halo particle, per step (measured);
         every call priced as an all-to-all, alpha (P - 1): an upper bound
         (the reductions are log2 P), as OpenMPI's all-to-all algorithms
@@ -68,32 +71,57 @@ def halos(n, P, w):
 
 
 def calibrate(bench):
-    rows = bench["mpi"]
-    one = next(r for r in rows if r["case"] == "drop3d" and r["processes"] == 1
-               and r["threads"] == 1)
-    two = next(r for r in rows if r["case"] == "drop3d" and r["processes"] > 1)
-    # CPU seconds (time.process_time): on a machine other work shares, the
-    # wall time says how the processes shared the cores they got
-    c = one["cpu_s_per_step"] / one["n"]
-    steps = two["steps"]
-    per = [p for s in steps for p in s["processes"]]
-    h2 = sum(p["halos"] for p in per) / len(per)
-    n2 = sum(p["owned"] for p in per) / len(per)
-    bytes_step = sum(p["bytes_sent"] for p in per) / len(per)
-    calls = sum(p["mpi_calls"] for p in per) / len(per)
-    comm = sum(p["comm_seconds"] for p in per) / len(per)
-    # the busiest process's CPU time per step: an upper bound of its work,
-    # as OpenMPI polls while it waits in a call (its wait is CPU time too;
-    # the wall time inside MPI calls includes being descheduled, so their
-    # difference is no lower bound on a shared machine either)
-    compute = statistics.median(max(p["cpu_s"] for p in s["processes"]) for s in steps)
-    a = max(0.0, (compute / c - n2) / h2)
-    w = h2 / two["n"] ** (2 / 3)
-    imbalance = max(s["imbalance"] for s in steps)
-    return dict(c=c, k=one["mean_neighbours"], a=a, w=w, b=bytes_step / h2, m=calls,
-                imbalance=imbalance, n1=one["n"], t1=one["cpu_s_per_step"],
-                t2=two["cpu_s_per_step"],
-                comm2=comm, h2=h2, load=one["load"] + two["load"])
+    """The model's constants from a bench --mpi run's drop3d rows: per round
+    (bench_mpi runs several, interleaved) the pair cost c and the halo cost
+    a, then their medians over the rounds (a runs's single values drift with
+    the host's speed)."""
+    rows = [r for r in bench["mpi"] if r["case"] == "drop3d"]
+    rounds = sorted({r.get("round", 0) for r in rows})
+    per = []
+    for k in rounds:
+        mine = [r for r in rows if r.get("round", 0) == k]
+        one = next((r for r in mine if r.get("processes") == 1 and r["threads"] == 1), None)
+        two = next((r for r in mine if r.get("processes", 0) > 1), None)
+        copies = next((r for r in mine if "copies" in r), None)
+        if one is None or two is None:
+            continue
+        # CPU seconds (time.process_time): on a machine other work shares,
+        # the wall time says how the processes shared the cores they got.
+        # With the bench's independent copies (every core busy, no MPI) the
+        # pair cost is theirs: a core is slower when its neighbours work too
+        # (shared units, memory bandwidth), and that is no halo cost
+        if copies:
+            c = statistics.median(max(p["cpu_s"] for p in s["processes"])
+                                  for run in copies["runs"] for s in run["steps"]) / copies["n"]
+        else:
+            c = one["cpu_s_per_step"] / one["n"]
+        steps = two["steps"]
+        procs = [p for s in steps for p in s["processes"]]
+        h2 = sum(p["halos"] for p in procs) / len(procs)
+        n2 = sum(p["owned"] for p in procs) / len(procs)
+        # the busiest process's CPU time per step: an upper bound of its
+        # work, as OpenMPI polls while it waits in a call (its wait is CPU
+        # time too; the wall time inside MPI calls includes being
+        # descheduled, so their difference is no lower bound on a shared
+        # machine either)
+        compute = statistics.median(max(p["cpu_s"] for p in s["processes"]) for s in steps)
+        per.append(dict(
+            c=c, a=max(0.0, (compute / c - n2) / h2), h2=h2, w=h2 / two["n"] ** (2 / 3),
+            b=sum(p["bytes_sent"] for p in procs) / len(procs) / h2,
+            m=sum(p["mpi_calls"] for p in procs) / len(procs),
+            comm2=sum(p["comm_seconds"] for p in procs) / len(procs),
+            imbalance=max(s["imbalance"] for s in steps),
+            t1=one["cpu_s_per_step"], t2=two["cpu_s_per_step"], k=one["mean_neighbours"],
+            n1=one["n"], load=one["load"] + two["load"]))
+    if not per:
+        raise SystemExit("scaling_model: the bench file has no drop3d round with 1 x 1 "
+                         "and a run of several processes")
+    med = {key: statistics.median(p[key] for p in per)
+           for key in ("c", "a", "h2", "w", "b", "m", "comm2", "imbalance", "t1", "t2", "k")}
+    med.update(n1=per[0]["n1"], rounds=len(per), load=[x for p in per for x in p["load"]],
+               spread={key: [min(p[key] for p in per), max(p[key] for p in per)]
+                       for key in ("c", "a")})
+    return med
 
 
 def step_time(n, P, cal, alpha, beta, s, r):
@@ -116,10 +144,13 @@ def main(argv=None):
     args = ap.parse_args(argv)
     cal = calibrate(json.load(open(args.bench)))
     alpha, beta, s, r = args.latency, args.bandwidth, args.box_test, args.rebuild_every
-    print(f"calibration (drop3d, {cal['n1']} particles): c = {cal['c']:.3g} s per "
-          f"particle-step ({cal['t1']:.3f} CPU s/step, {cal['k']:.1f} neighbours); 2 processes "
+    print(f"calibration (drop3d, {cal['n1']} particles, medians of {cal['rounds']} round(s)): "
+          f"c = {cal['c']:.3g} s per particle-step (range {cal['spread']['c'][0]:.3g}-"
+          f"{cal['spread']['c'][1]:.3g}; 1 process alone {cal['t1']:.3f} CPU s/step, "
+          f"{cal['k']:.1f} neighbours); a <= {cal['a']:.2f} (range "
+          f"{cal['spread']['a'][0]:.2f}-{cal['spread']['a'][1]:.2f}); 2 processes "
           f"{cal['t2']:.3f} CPU s/step, {cal['comm2']:.3f} s in MPI calls; halos "
-          f"{cal['h2']:.0f} per process -> w = {cal['w']:.2f} spacings; a <= {cal['a']:.2f}; "
+          f"{cal['h2']:.0f} per process -> w = {cal['w']:.2f} spacings; "
           f"b = {cal['b']:.0f} bytes per halo per step in m = {cal['m']:.0f} calls; imbalance "
           f"{cal['imbalance']:.3f}; load averages {cal['load']}")
     print(f"network: alpha = {alpha:g} s, beta = {beta:g} B/s; halo plans: s = {s:g} s per "

@@ -2,11 +2,13 @@
 
     python test_mpi_bench.py BUILD_DIR
 
-`tools/bench.py --mpi --mpi-sizes drop3d=1000 --mpi-steps 2 --build
-BUILD_DIR --json FILE` in a scratch folder: three runs (1 process x 1 and
-x 2 threads, 2 processes x 1 thread) of the 10^3 block; the 2-process run
-reports per step and process its particles (adding up to 1000), halos,
-bytes, MPI calls and imbalance (> 0, >= 1); then tools/scaling_model.py
+`tools/bench.py --mpi --mpi-sizes drop3d=1000 --mpi-steps 2 --mpi-rounds 2
+--build BUILD_DIR --json FILE` in a scratch folder: two rounds of three runs
+(1 process x 1 and x 2 threads, 2 processes x 1 thread) of the 10^3 block
+and of two independent 1 x 1 copies at once (the machine's ceiling); the
+2-process run reports per step and process its particles (adding up to
+1000), halos, bytes, MPI calls and imbalance (> 0, >= 1); the summary
+holds the medians of both rounds' ratios; then tools/scaling_model.py
 calibrates on that JSON and prints its four tables, whose first rows are
 100% efficient, and the model's halos of a 2 x 2 x 2 grid of 8000-particle
 cubes at w = 4 are the 5 824 the 8-process run of docs/scaling.md counted.
@@ -32,18 +34,31 @@ def check(ok, what):
 with tempfile.TemporaryDirectory() as tmp:
     out = pathlib.Path(tmp) / "bench.json"
     r = subprocess.run([sys.executable, "-P", str(ROOT / "tools" / "bench.py"), "--mpi",
-                        "--mpi-sizes", "drop3d=1000", "--mpi-steps", "2", "--build", BUILD,
+                        "--mpi-sizes", "drop3d=1000", "--mpi-steps", "2", "--mpi-rounds", "2",
+                        "--build", BUILD,
                         "--json", str(out)], capture_output=True, text=True, timeout=600,
                        cwd=tmp)
     check(r.returncode == 0, f"bench --mpi: exit {r.returncode}: {r.stderr[-1500:]}")
     print(r.stdout)
-    rows = json.loads(out.read_text())["mpi"] if out.exists() else []
-    check([(x["processes"], x["threads"]) for x in rows] == [(1, 1), (1, 2), (2, 1)],
-          f"runs {[(x['processes'], x['threads']) for x in rows]}")
+    data = json.loads(out.read_text()) if out.exists() else {"mpi": []}
+    every = data["mpi"]
+    rows = [x for x in every if "copies" not in x]
+    ceilings = [x for x in every if "copies" in x]
+    check([(x["round"], x["processes"], x["threads"]) for x in rows]
+          == [(k, p, t) for k in (0, 1) for p, t in ((1, 1), (1, 2), (2, 1))],
+          f"runs {[(x.get('round'), x['processes'], x['threads']) for x in rows]}")
     for x in rows:
         check(x["n"] == 1000 and len(x["steps"]) == 2 and x["s_per_step"] > 0
               and x["cpu_s_per_step"] > 0 and x["mean_neighbours"] > 10, f"row {x}")
-    two = rows[-1] if rows else {"steps": []}
+    check([x["round"] for x in ceilings] == [0, 1] and all(
+        len(x["runs"]) == 2 and x["ceiling"] > 0 and x["mpi_efficiency"] > 0
+        and all(len(r["steps"]) == 2 for r in x["runs"]) for x in ceilings),
+        f"ceiling rows {ceilings}")
+    summary = data.get("mpi_speedups", {}).get("drop3d", {})
+    check(summary.get("rounds") == 2 and all(
+        summary.get(k) is not None and summary[k] > 0
+        for k in ("1x2", "Rx1", "ceiling", "efficiency")), f"summary {summary}")
+    two = rows[2] if len(rows) > 2 else {"steps": []}
     for step in two["steps"]:
         per = step["processes"]
         check(len(per) == 2 and sum(p["owned"] for p in per) == 1000, f"owned {per}")
