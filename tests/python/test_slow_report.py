@@ -47,8 +47,18 @@ def test_sph_report_quick(tmp_path):
     assert names == [m.__name__.rsplit(".", 1)[-1] for m in discover()]
     rows = [r for v in data["validations"] for r in v["rows"]]
     assert rows
+    # collision3d runs under mpirun: where this pysph_front cannot start
+    # it (built without MPI, no mpi4py or no mpirun) its one row says
+    # "not run" and fails, and only then
+    from pysph_front.validation import collision3d
+    not_run = [r for r in rows if r["ours"] == "not run"]
+    if collision3d.launcher()[0] is None:
+        assert [(r["case"].split(" ")[0], r["verdict"]) for r in not_run] == \
+            [("collision3d", "fail")], not_run
+    else:
+        assert not not_run, not_run
     empty = [f"{r['case']}: {r['quantity']} = {r['ours']!r}" for r in rows
-             if not measured(r["ours"])]
+             if not measured(r["ours"]) and r not in not_run]
     assert not empty, "rows without a measured number:\n" + "\n".join(empty)
     # one table with every row, the run times, the command, the figures
     assert readme.count("| case | quantity | law or claim, with its tolerance | ours | error | "
