@@ -88,7 +88,8 @@ EXPECT = cr.COALESCENCE
 #: how the text says what the report did with the run folder
 ACTIONS = {"kept": "the run folder held the ended run (read, not rerun)",
            "run": "the run was started and ended", "continued":
-           "the run was continued from its last snapshot", "not run": "the run was not started"}
+           "the run was continued from its last snapshot", "not run": "the run was not started",
+           "read": "the run folder was read as it stands (not started, not continued)"}
 #: the launchers tried, in order
 LAUNCHERS = ("mpirun", "mpiexec")
 
@@ -271,6 +272,10 @@ def status_text(m):
     co = m["outcome"] or {}
     if info["action"] == "not run":
         return f"not run: {info['why']}"
+    if info["returncode"] and not co:
+        return f"mpirun exit {info['returncode']} before a snapshot (run_{m['mode']}.log)"
+    if not co:
+        return f"no snapshot in run_{m['mode']}/ ({action_text(info['action'])})"
     if info["action"].startswith("busy"):
         return f"in progress ({info['action']}), to t = {_fmt(co.get('t_last'))} so far"
     if s.get("status") and s["status"] != "finished":
@@ -287,6 +292,14 @@ def expected_by_boundaries(We, B):
     below = (not math.isfinite(refl) or We < refl) and (not math.isfinite(stretch)
                                                        or We < stretch)
     return cr.COALESCENCE if below else "separation"
+
+
+def action_text(action):
+    """The text's words for what ensure_run did."""
+    if action.startswith("busy"):
+        return (f"the run is in progress in another process ({action.split(' by ', 1)[-1]}): "
+                "read as far as it got")
+    return ACTIONS.get(action, action)
 
 
 def history_text(co):
@@ -312,8 +325,9 @@ def rows_of(m):
     boundary = expected_by_boundaries(co["We"], co["B"])
     done = ended(m)
     ok = (done and co["regime"] == EXPECT and boundary == EXPECT and serial_regime == EXPECT)
-    ours = (f"{co['regime']} (drop count {history_text(co)}; contact at t = "
-            f"{_fmt(co['t_contact'])})")
+    ours = (f"{co['regime']} (drop count {history_text(co)}; "
+            + (f"contact at t = {_fmt(co['t_contact'])})" if co["t_contact"] is not None
+               else "no contact yet)"))
     if not done:
         error = f"not finished: {status_text(m)}"
     elif ok:
@@ -416,7 +430,7 @@ def text_of(m):
              .replace("  ", " ") + f" in WORK/collision3d/run_{m['mode']}/ (kept: a later "
              "report reads it; an unfinished one is continued from its last snapshot).",
              "",
-             f"This report: {ACTIONS.get(info['action'], info['action'])}"
+             f"This report: {action_text(info['action'])}"
              + (f" ({info['why']})" if info["why"] else "")
              + (f" in {info['seconds'] / 60:.1f} min" if info["seconds"] else "") + "."]
     if co is not None:
@@ -457,8 +471,12 @@ def report(m, out_dir, seconds=0.0):
                   seconds=m["run_wall_s"] + seconds)
 
 
-def validate(mode, out_dir):
-    info = ensure_run(mode, out_dir)
+def validate(mode, out_dir, launch=True):
+    """The section; launch=False reads the run folder as it stands (a report
+    written while, or after, a long run was stopped), starting nothing."""
+    info = ensure_run(mode, out_dir) if launch else \
+        {"folder": pathlib.Path(out_dir) / f"run_{mode}", "action": "read", "why": None,
+         "returncode": None, "seconds": 0.0}
     t0 = time.perf_counter()
     m = measure(mode, info, out_dir)
     return report(m, out_dir, time.perf_counter() - t0)

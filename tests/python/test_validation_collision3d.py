@@ -131,3 +131,13 @@ def test_the_section_counts_the_run_and_draws_its_drops(tmp_path):
     assert res.seconds == 2005.0          # the run's 2000 s and the report's 5 s
     assert (tmp_path / "drops.png").stat().st_size > 1000
     assert "regime coalescence" in res.text and "33.3 min over 1 piece(s)" in res.text
+
+
+def test_reading_without_launching(tmp_path, monkeypatch):
+    def no_launch():
+        raise AssertionError("launch=False starts nothing")
+    monkeypatch.setattr(c3, "launcher", no_launch)
+    res = c3.validate("quick", tmp_path, launch=False)
+    assert [(r.ours, r.verdict) for r in res.rows] == [("not run", FAIL)]
+    assert "no snapshot in run_quick/" in res.rows[0].error
+    assert "not started, not continued" in res.text
