@@ -200,6 +200,20 @@ if have_mpi
                 'particles.radius=3'],
          env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
          is_parallel: false)
+    # wall particles split over the processes as the fluid's: the 2D drop on
+    # a wall (radius 4 on a wall of half-width 10: 259 particles) and the
+    # dam break (a 10 x 20 column in its box: 953 particles)
+    test('mpi_cli_drop_on_wall2d_2', python,
+         args: ['-P', files('mpi/test_mpi_cli.py'), mpirun, '2', 'drop_on_wall2d', '--set',
+                'particles.radius=4', '--set', 'walls.extent=[10.0]', '--set',
+                'output.plots=true'],
+         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
+         is_parallel: false)
+    test('mpi_cli_dam_break2d_3', python,
+         args: ['-P', files('mpi/test_mpi_cli.py'), mpirun, '3', 'dam_break2d', '--set',
+                'particles.n=[10, 20]', '--set', 'output.plots=true'],
+         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
+         is_parallel: false)
   endif
   # the C example cases/c/drop3d_mpi.c runs (8^3 particles, 3 processes)
   test('mpi_example', mpirun, args: ['--oversubscribe', '-np', '3', drop3d_mpi_c, '8', '5'],

@@ -15,7 +15,7 @@ from ..cases.initial_density import initial_density
 from ..cases.particles import particles
 from ..cases.walls import wall_particles
 from ..core import run_checks
-from ..core.errors import STATUS, CaseError, CaseValueError, ParameterError, SphError
+from ..core.errors import CaseValueError, ParameterError, SphError
 from ..core.keys import lib_keys
 from ..core.tables import eos_info
 from .ranks import block
@@ -75,14 +75,15 @@ def case_walls(case, sim):
                           case.get("particles", "dx", 1.0))
 
 
-def add_case_walls(case, sim):
-    """Add the wall particles of the case's [walls] table (if any)."""
-    walls = case_walls(case, sim)
+def add_case_walls(case, sim, walls, lo, hi):
+    """Add wall particles lo..hi of ``walls`` (case_walls: the case's
+    [walls] table; None: none)."""
     if walls is None:
         return
     pos, vel, mass, temperature = walls
     try:
-        sim.add_walls(pos, vel, mass=mass, temperature=temperature)
+        sim.add_walls(pos[lo:hi], None if vel is None else _share(vel, lo, hi),
+                      mass=_share(mass, lo, hi), temperature=_share(temperature, lo, hi))
     except SphError as exc:
         raise _located(case.where("walls"), exc) from None
 
@@ -90,10 +91,6 @@ def add_case_walls(case, sim):
 def build(case: Case, keys, comm=None):
     """The Simulation for a validated case (comm: split over its processes)."""
     dim = case.get("domain", "dim", 2)
-    if comm is not None and case.tables.get("walls"):
-        raise CaseError(STATUS["SPH_ERR_STATE"],
-                        f"{case.where('walls')}: a case with [walls] runs on one process "
-                        "only: the MPI backend does not partition wall particles")
     sim = Simulation(dim, kernel=case.get("kernel", "name", "hyperbolic"),
                      eos=case.get("eos", "name", "vdw"), comm=comm)
     try:
@@ -108,13 +105,18 @@ def build(case: Case, keys, comm=None):
         run_checks.smoothing_lengths(case, sim, eos_info(sim.eos)["cohesive"])
         pos, vel, mass, temperature = particles(case, dim)
         run_checks.particles_exist(case, pos)
-        lo, hi = block(len(pos), comm)
+        walls = case_walls(case, sim)
+        n, nw = len(pos), 0 if walls is None else len(walls[0])
+        # each process a block of the fluid particles followed by the wall
+        # particles (the serial order, so the ids are the serial run's)
+        lo, hi = block(n + nw, comm)
+        lo, hi, wlo, whi = min(lo, n), min(hi, n), max(lo - n, 0), max(hi - n, 0)
         try:
             sim.add_particles(pos[lo:hi], _share(vel, lo, hi), mass=_share(mass, lo, hi),
                               temperature=_share(temperature, lo, hi))
         except SphError as exc:
             raise _located(case.where("particles"), exc) from None
-        add_case_walls(case, sim)
+        add_case_walls(case, sim, walls, wlo, whi)
         # a prescribed start (e.g. rho0 at a free surface, where the
         # summation at init would give a kernel-deficient density, or the
         # lattice's density below a summation near 1/b)

@@ -3,7 +3,8 @@
  * bad input, the momentum balance of fluid and wall reaction to round-off,
  * walls at rest, bit for bit the same at a fixed thread count, a restart
  * from a snapshot bit for bit, and the viscous no-slip / attraction paths
- * of a van der Waals drop on a wall (which the sanitizer run checks).
+ * of a van der Waals drop on a wall (which the sanitizer run checks), and a
+ * periodic channel over a floor moved by half a period (the same fields).
  */
 #include <math.h>
 #include <stdio.h>
@@ -39,14 +40,10 @@ static size_t box(double *fluid, double *walls)
     return nw;
 }
 
-static sph_sim *tait_box(double threads, double *vel)
+/* A Tait fluid of spacing DX under gravity (y), Wendland C2, artificial
+ * viscosity, a fixed step. */
+static sph_sim *tait_sim(double threads)
 {
-    static double fluid[2 * NX * NY], walls[2 * 1000], m[1000], T[1000];
-    size_t nw = box(fluid, walls);
-    for (size_t k = 0; k < 1000; k++) {
-        m[k] = DX * DX;
-        T[k] = 1.0;
-    }
     sph_sim *sim = NULL;
     CHECK_OK(sph_sim_create(2, &sim));
     CHECK_OK(sph_set_kernel(sim, "wendland_c2"));
@@ -57,6 +54,18 @@ static sph_sim *tait_box(double threads, double *vel)
     CHECK_OK(sph_set_param(sim, "av_alpha", 0.1));
     CHECK_OK(sph_set_param(sim, "dt", 5e-4));
     CHECK_OK(sph_set_param(sim, "threads", threads));
+    return sim;
+}
+
+static sph_sim *tait_box(double threads, double *vel)
+{
+    static double fluid[2 * NX * NY], walls[2 * 1000], m[1000], T[1000];
+    size_t nw = box(fluid, walls);
+    for (size_t k = 0; k < 1000; k++) {
+        m[k] = DX * DX;
+        T[k] = 1.0;
+    }
+    sph_sim *sim = tait_sim(threads);
     CHECK_OK(sph_add_particles(sim, NX * NY, fluid, vel, m, T));
     CHECK_OK(sph_add_wall_particles(sim, nw, walls, NULL, m, T));
     /* rho0 everywhere: the summation at init is kernel-deficient at the
@@ -239,11 +248,89 @@ static void vdw_drop_on_wall(void)
     sph_sim_destroy(&sim);
 }
 
+/* A channel periodic along x over a floor of 3 wall layers (Tait, under
+ * gravity), started as itself and moved by half a period: the same flow,
+ * so the same fields to round-off.  A wall particle next to a periodic
+ * face extrapolates its pressure from fluid images (halos), whose pressure
+ * must be their owners' of this evaluation, copied before the gradient
+ * pass (physics/rates.c); a stale one shows here at the 1e-3 level. */
+enum { CH_NX = 20, CH_NY = 6, CH_N = CH_NX * (CH_NY + LAYERS) };
+
+static sph_sim *channel(double shift)
+{
+    static double pos[2 * CH_N], vel[2 * CH_N], m[CH_N], T[CH_N], rho[CH_N];
+    const double L = CH_NX * DX;
+    size_t k = 0;
+    for (int j = -LAYERS; j < CH_NY; j++) /* walls first in this loop, added last */
+        for (int i = 0; i < CH_NX; i++, k++) {
+            const size_t q = (k + CH_N - CH_NX * LAYERS) % CH_N; /* fluid rows first */
+            pos[2 * q] = fmod((i + 0.5) * DX + shift, L);
+            pos[2 * q + 1] = (j + 0.5) * DX;
+            vel[2 * q] = j < 0 ? 0.0 : 0.05 * sin(1.3 * (double)q);
+            vel[2 * q + 1] = j < 0 ? 0.0 : 0.05 * cos(0.7 * (double)q);
+            m[q] = DX * DX;
+            T[q] = 1000.0;
+            rho[q] = 1.0;
+        }
+    sph_sim *sim = tait_sim(1);
+    CHECK_OK(sph_set_option(sim, "periodic", "x"));
+    CHECK_OK(sph_set_param(sim, "box_min_x", 0.0));
+    CHECK_OK(sph_set_param(sim, "box_max_x", L));
+    const size_t nf = CH_NX * CH_NY;
+    CHECK_OK(sph_add_particles(sim, nf, pos, vel, m, T));
+    CHECK_OK(sph_add_wall_particles(sim, CH_N - nf, pos + 2 * nf, vel + 2 * nf, m + nf,
+                                    T + nf));
+    CHECK_OK(sph_set_field(sim, "density", rho, CH_N));
+    CHECK_OK(sph_init(sim));
+    return sim;
+}
+
+/* field name (nc components) of every particle in id order */
+static void by_id(sph_sim *sim, const char *name, int nc, double *out)
+{
+    static double id[CH_N], v[3 * CH_N];
+    field(sim, "id", id, 1);
+    field(sim, name, v, nc);
+    for (size_t i = 0; i < CH_N; i++)
+        for (int c = 0; c < nc; c++)
+            out[(size_t)id[i] * (size_t)nc + (size_t)c] = v[i * (size_t)nc + (size_t)c];
+}
+
+static void periodic_walls(void)
+{
+    const double L = CH_NX * DX;
+    sph_sim *a = channel(0.0), *b = channel(0.5 * L);
+    CHECK_OK(sph_step(a, 20));
+    CHECK_OK(sph_step(b, 20));
+    static double fa[2 * CH_N], fb[2 * CH_N];
+    const char *names[] = {"position", "velocity", "density", "wall_pressure"};
+    const int nc[] = {2, 2, 1, 1};
+    for (int k = 0; k < 4; k++) {
+        by_id(a, names[k], nc[k], fa);
+        by_id(b, names[k], nc[k], fb);
+        double scale = 1e-300, diff = 0.0;
+        for (size_t i = 0; i < CH_N * (size_t)nc[k]; i++) {
+            double d = fb[i] - fa[i];
+            if (k == 0 && i % 2 == 0) /* x: moved by L/2, wrapped */
+                d = fmod(d - 0.5 * L + 1.5 * L, L) - 0.5 * L;
+            scale = fmax(scale, fabs(fa[i]));
+            diff = fmax(diff, fabs(d));
+        }
+        CHECK_MSG(diff <= 1e-10 * scale, "%s: moved by L/2 differs by %g of %g", names[k], diff,
+                  scale);
+        printf("periodic channel moved by L/2: %s within %.2g of its largest\n", names[k],
+               diff / scale);
+    }
+    sph_sim_destroy(&a);
+    sph_sim_destroy(&b);
+}
+
 int main(void)
 {
     bad_input();
     momentum_balance();
     threads_and_restart();
     vdw_drop_on_wall();
+    periodic_walls();
     return check_summary();
 }

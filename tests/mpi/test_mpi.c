@@ -14,20 +14,29 @@
  *                     field of every particle and every diagnostic
  *                     bit for bit the serial run's (after init, 1 and 20
  *                     steps, with a re-sort and a repartition every 4);
- *                     the NAME_hvar cases refused (SPH_ERR_OPTION on every
- *                     process)
+ *                     the NAME_hvar cases and the wall cases refused
+ *                     (SPH_ERR_OPTION on every process)
  *   test_mpi faults   a bad input on one process only: the same status and
  *                     message on every process, no deadlock, and the
  *                     simulation still usable (or, for a blow-up, its last
  *                     good state kept everywhere)
+ *   test_mpi snapshot a collective snapshot restarted on N, N - 1, 1 (and 2)
+ *                     processes (2d_periodic_x, and 2d_box, whose process
+ *                     0 reads fluid rows only on 4)
  *
  * Cases: 1D, 2D and 3D drops, periodic boxes split over the processes
  * (1D, 2D with one periodic axis, 3D fully periodic), three particles (a
  * process owning none with 4), particles all added on process 0, and a
  * periodic chain translating 2.5 process widths per step (particles cross
  * several process boundaries in one step; partitioned every step), a 3D
-drop with the two-step heat flux (its force pass reads 13 arrays of its
-partners: two halo messages); and
+ * drop with the two-step heat flux (its force pass reads 13 arrays of its
+ * partners: two halo messages); wall particles (docs/method.md §13): a 2D
+ * vdW drop at one end of a long wall (a process owns wall particles only:
+ * checked on 2+ processes), a 3D one, a Tait column in a closed box under
+ * gravity, the lid-driven cavity (periodic, its lid a belt of moving wall
+ * particles, Morris viscosity, shifting) and one fluid particle between two
+ * wall particles (a process with none on 4), whose wall pressures, ghost
+ * velocities and wall forces are held to 1e-12 like every other field; and
  * three of them with a smoothing length per particle (NAME_hvar: option
  * smoothing = per_particle, whose halos are built for the largest h of
  * the domain and whose h is copied into the halos in every Newton
@@ -65,6 +74,11 @@ typedef struct test_case {
     int hvar;                    /* smoothing = per_particle */
     int two_step;                /* heat_flux = two_step */
     const char *known_miss;      /* the field not held to 1e-12 after 20 steps (see the top) */
+    size_t nw;                   /* wall particles: the last nw of the n */
+    int tait;                    /* the Tait set-up (setup_tait) instead of vdW's */
+    int cavity;                  /* Tait: the lid-driven cavity's Morris viscosity, shifting */
+    double wall_a, g_y;          /* vdW: wall attraction; Tait: gravity */
+    int walls_only_part;         /* some process owns wall particles only (2+ processes) */
 } test_case;
 
 static void lattice(test_case *c, const int *nx, double dx, double vamp, double drift)
@@ -90,6 +104,113 @@ static void lattice(test_case *c, const int *nx, double dx, double vamp, double 
         c->mass[i] = 1.0;
         c->temp[i] = 0.2 + 0.02 * cos(0.7 * (double)i);
     }
+}
+
+/* Wall particles (appended: fluid first, then walls, the serial order):
+ * the lattice points (0.5 + k) dx + lo of an nx[0] x nx[1] (x nx[2]) block,
+ * leaving out those inside [hole_lo, hole_hi] (NULL: none), moving with
+ * u (NULL: at rest) when above y_lid, with mass m and temperature T. */
+static void walls_block(test_case *c, const double *lo, const int *nx, double dx,
+                        const double *hole_lo, const double *hole_hi, double y_lid,
+                        const double *u, double m, double T)
+{
+    const size_t d = (size_t)c->dim;
+    size_t cells = 1;
+    for (size_t k = 0; k < d; k++)
+        cells *= (size_t)nx[k];
+    c->pos = realloc(c->pos, (c->n + cells) * d * sizeof(double));
+    c->vel = realloc(c->vel, (c->n + cells) * d * sizeof(double));
+    c->mass = realloc(c->mass, (c->n + cells) * sizeof(double));
+    c->temp = realloc(c->temp, (c->n + cells) * sizeof(double));
+    for (size_t i = 0; i < cells; i++) {
+        double x[3];
+        int inside = hole_lo != NULL;
+        size_t r = i;
+        for (size_t k = 0; k < d; k++) {
+            x[k] = lo[k] + (0.5 + (double)(r % (size_t)nx[k])) * dx;
+            r /= (size_t)nx[k];
+            inside &= hole_lo && x[k] > hole_lo[k] && x[k] < hole_hi[k];
+        }
+        if (inside)
+            continue;
+        for (size_t k = 0; k < d; k++) {
+            c->pos[c->n * d + k] = x[k];
+            c->vel[c->n * d + k] = u && x[1] > y_lid ? u[k] : 0.0;
+        }
+        c->mass[c->n] = m;
+        c->temp[c->n] = T;
+        c->n++;
+        c->nw++;
+    }
+}
+
+/* The fluid lattice moved by off, with mass m and temperature T when m > 0
+ * (the Tait cases; the vdW ones keep lattice's). */
+static void fluid_at(test_case *c, const double *off, double m, double T)
+{
+    for (size_t i = 0; i < c->n; i++) {
+        for (int k = 0; k < c->dim; k++)
+            c->pos[i * (size_t)c->dim + (size_t)k] += off[k];
+        if (m > 0)
+            c->mass[i] = m, c->temp[i] = T;
+    }
+}
+
+/* The wall cases (docs/method.md §13): a 2D vdW drop on a long flat wall
+ * (the drop at its left end: the right of the wall is a process's alone),
+ * a 3D one, a Tait column in a closed box under gravity (the dam break's
+ * free-slip walls), the lid-driven cavity (periodic in x, the lid a belt
+ * moving at 1, Morris viscosity and shifting), and one fluid particle
+ * between two wall particles (a process with none on 4). */
+static int make_wall_case(const char *name, test_case *c)
+{
+    if (!strcmp(name, "2d_wall")) {
+        int nx[] = {6, 5}, nwl[] = {40, 3};
+        double off[] = {1.0, 0.0}, lo[] = {0.0, -3.0};
+        c->dim = 2, c->wall_a = 1.0, c->walls_only_part = 1;
+        lattice(c, nx, 1.0, 0.05, 0.0);
+        fluid_at(c, off, 0.0, 0.0);
+        walls_block(c, lo, nwl, 1.0, NULL, NULL, 0.0, NULL, 1.0, 0.2);
+    } else if (!strcmp(name, "3d_wall")) {
+        int nx[] = {4, 4, 3}, nwl[] = {8, 8, 3};
+        double off[] = {2.0, 2.0, 0.0}, lo[] = {0.0, 0.0, -3.0};
+        c->dim = 3, c->wall_a = 1.0;
+        lattice(c, nx, 1.0, 0.05, 0.0);
+        fluid_at(c, off, 0.0, 0.0);
+        walls_block(c, lo, nwl, 1.0, NULL, NULL, 0.0, NULL, 1.0, 0.2);
+    } else if (!strcmp(name, "2d_box")) {
+        int nx[] = {6, 10}, nwl[] = {18, 18};
+        double dx = 0.05, off[] = {0.0, 0.0}, lo[] = {-3 * dx, -3 * dx};
+        double hole_lo[] = {0.0, 0.0}, hole_hi[] = {0.6, 0.6};
+        c->dim = 2, c->tait = 1, c->g_y = -1.0, c->dt = 5e-4;
+        lattice(c, nx, dx, 0.05, 0.0);
+        fluid_at(c, off, dx * dx, 1000.0); /* room for the work of compression */
+        walls_block(c, lo, nwl, dx, hole_lo, hole_hi, 0.0, NULL, dx * dx, 1000.0);
+    } else if (!strcmp(name, "2d_cavity")) {
+        /* 4 layers (the quintic's 3 h = 3.9 dx); the box [0, 1.8) along x */
+        int nx[] = {10, 10}, nwl[] = {18, 18};
+        double dx = 0.1, off[] = {0.4, 0.0}, lo[] = {0.0, -0.4}, u[] = {1.0, 0.0};
+        double hole_lo[] = {0.4, 0.0}, hole_hi[] = {1.4, 1.0};
+        c->dim = 2, c->tait = 1, c->cavity = 1;
+        c->periodic = "x", c->box[0] = 1.8;
+        lattice(c, nx, dx, 0.05, 0.0);
+        /* 2% above rho0 (p ~ 2, a background pressure): at rho0 itself the
+         * wall pressures extrapolated at the start are the round-off of
+         * p(rho) = B ((rho/rho0)^7 - 1) and 1e-12 of their largest is not
+         * a test of anything */
+        fluid_at(c, off, 1.02 * dx * dx, 1.0);
+        walls_block(c, lo, nwl, dx, hole_lo, hole_hi, 1.0, u, dx * dx, 1.0);
+    } else if (!strcmp(name, "walls_few")) {
+        int nx[] = {1, 1}, nwl[] = {2, 1};
+        double off[] = {0.5, 0.4}, lo[] = {0.0, -1.0};
+        c->dim = 2, c->wall_a = 1.0;
+        lattice(c, nx, 1.0, 0.05, 0.0);
+        fluid_at(c, off, 0.0, 0.0);
+        walls_block(c, lo, nwl, 1.0, NULL, NULL, 0.0, NULL, 1.0, 0.2);
+    } else {
+        return -1;
+    }
+    return 0;
 }
 
 static int make_case(const char *name, test_case *c)
@@ -148,7 +269,7 @@ static int make_case(const char *name, test_case *c)
         c->dt = 0.01, c->resort_every = 1;
         lattice(c, nx, 1.0, 0.05, 2000.0);
     } else {
-        return -1;
+        return make_wall_case(name, c);
     }
     return 0;
 }
@@ -158,15 +279,32 @@ static void free_case(test_case *c)
     free(c->pos), free(c->vel), free(c->mass), free(c->temp);
 }
 
-static int setup(sph_sim *sim, const test_case *c, double eta)
+/* The Tait cases: the dam break's set-up (Wendland C2, h = 1.3 dx, c0 = 10,
+ * artificial viscosity, free-slip walls) or the cavity's (quintic spline,
+ * Morris viscosity, no-slip walls, shifting). */
+static int setup_tait(sph_sim *sim, const test_case *c)
 {
-    static const char axes[] = "xyz";
-    int rc = 0;
-    /* imbalance_threshold 1: a partition at every re-sort (1d_crossing's
-     * particles change process then; test_mpi_balance.c checks the default) */
-    const char *keys[] = {"h", "H", "eta", "zeta", "kappa", "thermostat_T", "thermostat_tau",
-                          "dt", "resort_every", "threads", "imbalance_threshold"};
-    double vals[] = {1.0, 2.0, eta, 0.1, 5.0, 0.2, 5.0, c->dt, c->resort_every, 1, 1.0};
+    int rc = sph_set_kernel(sim, c->cavity ? "quintic_spline" : "wendland_c2");
+    if (!rc)
+        rc = sph_set_eos(sim, "tait");
+    const char *keys[] = {"h", "c0", "g_y", "av_alpha", "eta", "shifting"};
+    double vals[] = {c->cavity ? 0.13 : 0.065, 10.0, c->g_y, c->cavity ? 0.0 : 0.1,
+                     c->cavity ? 0.1 : 0.0, c->cavity ? 12.0 : 0.0};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0] && !rc; k++)
+        rc = sph_set_param(sim, keys[k], vals[k]);
+    if (!rc)
+        rc = sph_set_option(sim, "wall_slip", c->cavity ? "no_slip" : "free_slip");
+    if (!rc && c->cavity)
+        rc = sph_set_option(sim, "viscosity", "morris");
+    return rc;
+}
+
+/* The vdW drops' set-up (eta: the faults' tests change it on one process). */
+static int setup_vdw(sph_sim *sim, const test_case *c, double eta)
+{
+    int rc = c->wall_a > 0 ? sph_set_param(sim, "wall_a", c->wall_a) : 0;
+    const char *keys[] = {"h", "H", "eta", "zeta", "kappa", "thermostat_T", "thermostat_tau"};
+    double vals[] = {1.0, 2.0, eta, 0.1, 5.0, 0.2, 5.0};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0] && !rc; k++)
         rc = sph_set_param(sim, keys[k], vals[k]);
     if (!rc)
@@ -180,15 +318,30 @@ static int setup(sph_sim *sim, const test_case *c, double eta)
         if (!rc)
             rc = sph_set_param(sim, "h_eta", 1.3);
     }
+    return rc;
+}
+
+static int setup(sph_sim *sim, const test_case *c, double eta)
+{
+    static const char axes[] = "xyz";
+    int rc = c->tait ? setup_tait(sim, c) : setup_vdw(sim, c, eta);
+    /* imbalance_threshold 1: a partition at every re-sort (1d_crossing's
+     * particles change process then; test_mpi_balance.c checks the default) */
+    const char *keys[] = {"dt", "resort_every", "threads", "imbalance_threshold"};
+    double vals[] = {c->dt, c->resort_every, 1, 1.0};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0] && !rc; k++)
+        rc = sph_set_param(sim, keys[k], vals[k]);
     if (!rc && c->periodic) {
         rc = sph_set_option(sim, "periodic", c->periodic);
         for (int d = 0; d < c->dim && !rc; d++) {
+            if (!strchr(c->periodic, axes[d]))
+                continue;
             char lo[16], hi[16];
             snprintf(lo, sizeof lo, "box_min_%c", axes[d]);
             snprintf(hi, sizeof hi, "box_max_%c", axes[d]);
             rc = sph_set_param(sim, lo, 0.0);
             if (!rc)
-                rc = sph_set_param(sim, hi, c->box[d] > 0 ? c->box[d] : 1e3);
+                rc = sph_set_param(sim, hi, c->box[d]);
         }
     }
     return rc;
@@ -207,13 +360,27 @@ static void share(const test_case *c, size_t *first, size_t *count)
     *count = c->n * (size_t)(rank + 1) / (size_t)nproc - *first;
 }
 
+/* Particles first .. first + count - 1 of the case: the fluid ones, then
+ * the wall ones (the last nw). */
+static int add_range(sph_sim *sim, const test_case *c, size_t first, size_t count)
+{
+    const size_t d = (size_t)c->dim, nf = c->n - c->nw, end = first + count;
+    const size_t f1 = end < nf ? end : nf, w0 = first > nf ? first : nf;
+    int rc = 0;
+    if (first < f1)
+        rc = sph_add_particles(sim, f1 - first, c->pos + first * d, c->vel + first * d,
+                               c->mass + first, c->temp + first);
+    if (!rc && w0 < end)
+        rc = sph_add_wall_particles(sim, end - w0, c->pos + w0 * d, c->vel + w0 * d,
+                                    c->mass + w0, c->temp + w0);
+    return rc;
+}
+
 static int add_share(sph_sim *sim, const test_case *c)
 {
     size_t first, count;
     share(c, &first, &count);
-    const size_t d = (size_t)c->dim;
-    return sph_add_particles(sim, count, c->pos + first * d, c->vel + first * d,
-                             c->mass + first, c->temp + first);
+    return add_range(sim, c, first, count);
 }
 
 /* ---- comparison ---------------------------------------------------------- */
@@ -344,6 +511,29 @@ static void compare(const char *what, const snapshot *mpi, const snapshot *ser, 
         printf("  %-22s worst field difference %.2e (%s)\n", what, worst, worst_field);
 }
 
+/* The wall cases' partition: the wall particles add up, and where the case
+ * is made for it a process owns wall particles only (2+ processes). */
+static void check_wall_shares(sph_sim *sim, const test_case *c)
+{
+    const size_t n = sph_count(sim);
+    double *w = malloc((n + 1) * sizeof *w);
+    CHECK_ALL(sph_get_field(sim, "wall", w, n) == 0, "wall field: %s", sph_last_error(sim));
+    unsigned long mine[2] = {0, 0}, all[2]; /* walls, fluid */
+    for (size_t i = 0; i < n; i++)
+        mine[w[i] != 0.0 ? 0 : 1]++;
+    free(w);
+    int walls_only = mine[0] > 0 && mine[1] == 0, any_walls_only = 0;
+    MPI_Allreduce(mine, all, 2, MPI_UNSIGNED_LONG, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&walls_only, &any_walls_only, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    CHECK_ALL(all[0] == c->nw && all[1] == c->n - c->nw, "%s: %lu walls and %lu fluid", c->name,
+              all[0], all[1]);
+    if (c->walls_only_part && nproc > 1)
+        CHECK_ALL(any_walls_only, "%s: no process owns wall particles only", c->name);
+    if (rank == 0)
+        printf("  %lu wall particles; a process with walls only: %s\n", all[0],
+               any_walls_only ? "yes" : "no");
+}
+
 static void run_match(const char *name, int deterministic)
 {
     test_case c;
@@ -351,7 +541,7 @@ static void run_match(const char *name, int deterministic)
         CHECK_ALL(0, "unknown case %s", name);
         return;
     }
-    if (deterministic && c.hvar) { /* refused: the same error everywhere */
+    if (deterministic && (c.hvar || c.nw)) { /* refused: the same error everywhere */
         sph_sim *sim = NULL;
         CHECK_ALL(sph_sim_create_mpi(MPI_COMM_WORLD, c.dim, &sim) == 0, "create_mpi");
         CHECK_ALL(setup(sim, &c, 1.0) == 0, "setup: %s", sph_last_error(sim));
@@ -362,7 +552,7 @@ static void run_match(const char *name, int deterministic)
         MPI_Allreduce(&rc, &hi, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
         CHECK_ALL(lo == SPH_ERR_OPTION && hi == SPH_ERR_OPTION &&
                       strstr(sph_last_error(sim), "'deterministic'") &&
-                      strstr(sph_last_error(sim), "'smoothing'"),
+                      strstr(sph_last_error(sim), c.hvar ? "'smoothing'" : "wall particles"),
                   "%s with deterministic: rc %d..%d: %s", name, lo, hi, sph_last_error(sim));
         if (rank == 0)
             printf("case %s: deterministic refused on every process\n", name);
@@ -378,7 +568,7 @@ static void run_match(const char *name, int deterministic)
         CHECK_ALL(setup(s, &c, 1.0) == 0, "serial setup: %s", sph_last_error(s));
         if (deterministic)
             CHECK_ALL(sph_set_option(s, "deterministic", "on") == 0, "%s", sph_last_error(s));
-        CHECK_ALL(sph_add_particles(s, c.n, c.pos, c.vel, c.mass, c.temp) == 0, "serial add");
+        CHECK_ALL(add_range(s, &c, 0, c.n) == 0, "serial add: %s", sph_last_error(s));
         CHECK_ALL(sph_init(s) == 0, "serial init: %s", sph_last_error(s));
         for (int k = 0; k < 3; k++) {
             CHECK_ALL(sph_step(s, steps[k]) == 0, "serial step: %s", sph_last_error(s));
@@ -409,6 +599,8 @@ static void run_match(const char *name, int deterministic)
     if (rank == 0)
         printf("case %s (%zu particles, %d processes; fewest on a process: %lu)\n", name, c.n,
                nproc, fewest);
+    if (c.nw)
+        check_wall_shares(sim, &c);
     for (int k = 0; k < 3; k++) {
         size_t before_n = sph_count(sim);
         double *before = malloc((before_n + 1) * sizeof *before);
@@ -640,13 +832,22 @@ static void run_faults(void)
  * and on process 0 alone (written on 4, read on 4, 3 and 1): 5 steps after
  * the restart match 5 more steps of the run itself (and, written on 4, read
  * on 2 too); a serial reader sees the serial layout. */
-static void run_snapshot(void)
+/* The wall particles' extrapolated pressure and their force from the
+ * fluid: outputs of the last evaluation that a snapshot does not hold (a
+ * restart computes them again before anything reads them). */
+static int derived_wall_field(size_t f)
+{
+    const char *name = sph_field_at(f)->name;
+    return !strcmp(name, "wall_pressure") || !strcmp(name, "wall_force");
+}
+
+static void run_snapshot(const char *name)
 {
     test_case c;
-    make_case("2d_periodic_x", &c);
+    make_case(name, &c);
     const char *path = "test_mpi_restart.h5";
     if (rank == 0)
-        printf("snapshots (%d processes)\n", nproc);
+        printf("snapshots of %s (%d processes)\n", name, nproc);
     sph_sim *sim = NULL;
     sph_sim_create_mpi(MPI_COMM_WORLD, c.dim, &sim);
     setup(sim, &c, 1.0);
@@ -665,7 +866,7 @@ static void run_snapshot(void)
         snapshot got;
         take(s, c.n, &got, 0);
         for (size_t f = 0; f < sph_field_count(); f++)
-            if (got.values[f] && at_write.values[f])
+            if (got.values[f] && at_write.values[f] && !derived_wall_field(f))
                 CHECK_ALL(!memcmp(got.values[f], at_write.values[f],
                                   c.n * (size_t)got.comps[f] * sizeof(double)),
                           "serial read: field %s is not the one written",
@@ -731,14 +932,18 @@ int main(int argc, char **argv)
                                "3d_drop",         "3d_periodic",    "three_particles",
                                "2d_all_on_root",  "1d_crossing",    "2d_drop_hvar",
                                "3d_drop_hvar",   "3d_periodic_hvar", "1d_crossing_hvar",
-                               "3d_drop_two_step"};
+                               "3d_drop_two_step", "2d_wall",        "3d_wall",
+                               "2d_box",           "2d_cavity",      "walls_few"};
         for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
             if (argc <= 2 || !strcmp(argv[2], cases[k]))
                 run_match(cases[k], !strcmp(what, "deterministic"));
     } else if (!strcmp(what, "faults")) {
         run_faults();
     } else if (!strcmp(what, "snapshot")) {
-        run_snapshot();
+        run_snapshot("2d_periodic_x");
+        /* walls: on 4 processes process 0 reads fluid rows only, and runs
+         * the wall terms all the same */
+        run_snapshot("2d_box");
     } else {
         if (rank == 0)
             fprintf(stderr, "usage: test_mpi match [CASE] | deterministic [CASE] | faults | "

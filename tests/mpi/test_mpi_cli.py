@@ -20,9 +20,10 @@ a snapshot every 5 steps, run serially (`sph run`) and under `MPIRUN
     the serial run's summary within 1e-12 relative, and a restart of the
     MPI run's folder in place moves the later files aside, as serially;
   - a folder that holds a run is refused with exit 2 and nothing written,
-    the message printed once; a case with [walls] is refused (exit 1), once.
-With CASE (e.g. collision3d shrunk to tiny drops), only the first three
-checks, on that case.  --bits: option deterministic on, and every number
+    the message printed once.
+With CASE (e.g. collision3d shrunk to tiny drops, or drop_on_wall2d and
+dam_break2d shrunk, whose wall particles are split over the processes as
+the fluid's), only the first three checks, on that case.  --bits: option deterministic on, and every number
 of summary.json and history.csv (and of the restarts') equal, not within
 1e-12, and every dataset of every snapshot the same bytes as the serial
 run's.
@@ -206,11 +207,6 @@ with tempfile.TemporaryDirectory() as tmp:
     check(again.stderr.count("already holds a run") == 1,
           f"refusal printed {again.stderr.count('already holds a run')} times")
     check(sorted(p.name for p in (tmp / "serial").iterdir()) == before, "files changed")
-
-    walls = sph("drop_on_wall2d", "--steps", "1", "--out", "walls", np=N, cwd=tmp)
-    check(walls.returncode == 1 and walls.stderr.count("runs on one process only") == 1
-          and not (tmp / "walls").exists(), f"[walls] under MPI: exit {walls.returncode}, "
-          f"{walls.stderr[-300:]}")
 
 print(f"mpirun -np {N} sph run: summary within {worst:.3g} of serial; "
       f"{len(failures)} failures")

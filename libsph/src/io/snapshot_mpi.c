@@ -427,6 +427,10 @@ SPH_API int sph_read_snapshot_mpi(MPI_Comm comm, const char *path, sph_sim **out
         return rc;
     }
     mpi_part_of(sim)->ids_global = 1; /* the file's ids are global */
+    /* every process runs the wall terms if any share holds wall particles
+     * (as sph_init decides): one that read fluid rows only meets the
+     * others' walls as halos, and the halo exchanges are collective */
+    sim->walls = backend_any(sim, sim->walls);
     rc = sim->backend->agree(sim, sim->backend->balance(sim));
     if (rc)
         sim->failed = 1;

@@ -150,9 +150,14 @@ int rates_compute(sph_sim *sim)
     if ((rc = eos_update(sim)))
         return rc;
     /* the check and the EOS read owned particles only: the halos' density
-     * fields and temperature travel in one exchange */
-    double *dens[] = {pa->rhoH, pa->T, pa->rho};
-    sim->backend->halo_copy_set(sim, dens, c.summation ? 3 : 2);
+     * fields and temperature travel in one exchange, and with walls the
+     * pressure, which a wall particle's extrapolation sums over its fluid
+     * partners in the gradient pass (physics/terms/wall_boundary.h) */
+    double *dens[4] = {pa->rhoH, pa->T, pa->rho, NULL};
+    int nd = c.summation ? 3 : 2;
+    if (c.walls)
+        dens[nd++] = pa->p;
+    sim->backend->halo_copy_set(sim, dens, nd);
 
     passes_gradient(sim, &c);
     passes_finish(sim, &c);
