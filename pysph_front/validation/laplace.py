@@ -381,6 +381,26 @@ def _collision_text(mode, c):
     return "\n".join(lines)
 
 
+def _cusp_clause(res):
+    """How far the density field starts above the bulk's long-range density,
+    from the drops measured: '5.0-5.3% above the number density'."""
+    q = [p["rho_field"] / p["rho"] - 1 for r in res.values() for p in r["points"]]
+    if not q:
+        return "above the number density"
+    return f"{min(q):.1%}-{max(q):.1%} above the number density (the bulk rhoH)"
+
+
+def _eos_example(res):
+    """' (in the R = 8.4 drop it reads 1.15 where the forces transmit 0.27)'
+    from the smallest 2D drop measured, or ''."""
+    pts = res.get(2, {}).get("points") or []
+    if not pts:
+        return ""
+    p = min(pts, key=lambda p: p["R"])
+    return (f" (in the R = {p['R']:.1f} drop it reads {p['dp_eos']:.2f} where the forces "
+            f"transmit {p['dp']:.2f})")
+
+
 def _text(mode, res):
     lines = [
         "Static drops (cases `laplace2d`, `laplace3d`; one drop per case file, the block "
@@ -400,10 +420,9 @@ def _text(mode, res):
         "area the particles transmit, minus the pressure outside (vacuum: 0; the binodal "
         "vapour pressure at T = 0.2 is 1.6e-8). The bulk mean of libsph's `pressure` field, "
         "p(rho, T) - a rhoH^2, is not that stress: rho is continuity density started from "
-        "the summation with the hyperbolic kernel's cusp, 5-6% above the number density, so "
+        "the summation with the hyperbolic kernel's cusp, " + _cusp_clause(res) + ", so "
         "the field overstates the repulsion by about p_rep (1 - (rhoH/rho)^2) = 7.6 x 0.1 "
-        "~ 0.75-0.9 (in the formed drop2d drop it reads 1.14 where the forces transmit "
-        "0.27). It "
+        "~ 0.75-0.9" + _eos_example(res) + ". It "
         "is fitted too (a p0 absorbs most of that offset) and shown in the figure.  R is the "
         "equimolar radius (N m = rho pi R^2 / 4/3 pi R^3 rho, rho the bulk rhoH).",
         "",

@@ -164,14 +164,17 @@ def interior_state(sim, fraction=0.6):
 
 
 def _block(dim, state, block, s=1.0, **overrides):
-    """The periodic block of case CASES[dim] at the interior state, its
-    spacing scaled by s (the particle count by 1/s per axis, the mass by
+    """The periodic block of case CASES[dim] at the interior state (spacing,
+    rho_field, T, and mass where given), its spacing scaled by s (the particle count by 1/s per axis, the mass by
     s^d: the same box, density and physics)."""
     dx = state["spacing"] * s
     n = int(round(block / s))
     L = n * dx
     box = {f"domain.box_{w}_{a}": v for a in "xyz"[:dim] for w, v in (("min", 0.0), ("max", L))}
-    spacing_mass = state["rho_field"] * dx**dim
+    # the lattice's density the density field's, unless the state gives the
+    # particle mass (a lattice at the liquid's number density, whose density
+    # field is preset above it: oscillation's lattice discs)
+    spacing_mass = state["mass"] if "mass" in state else state["rho_field"] * dx**dim
     return load_case(CASES[dim], **box, **{"particles.n": [n] * dim, "particles.dx": dx,
                                            "particles.centre": [L / 2] * dim,
                                            "particles.mass": spacing_mass,
@@ -312,14 +315,16 @@ def block_G(m):
 # ---- the drops' frequencies -----------------------------------------------------
 
 def drop_frequencies(dim, mode, out_dir):
-    """(sigma, sigma_err, [(R, rho, omega, omega_err)], source) of the drops of
-    the oscillation validation of this report (its json beside out_dir) or,
+    """(sigma, sigma_err, [(R, rho, omega, omega_err, block)], source) of the
+    formed drops of the oscillation validation of this report (its json beside out_dir) or,
     without one, OSC_REPORT's."""
     f = pathlib.Path(out_dir).parent / "oscillation" / f"oscillation_{mode}.json"
     try:
         r = json.loads(f.read_text())[str(dim)]
+        # the formed drops only: the oscillation section's lattice discs are
+        # in another state (the liquid's spacing) and carry their own model rows
         drops = [(d["R"], d["rho"], d["fit"]["omega"], d["fit"]["omega_err"], d["n"])
-                 for d in r["drops"]]
+                 for d in r["drops"] if d.get("start", "block") == "block"]
         return r["sigma"], r["sigma_err"], drops, r.get(
             "note", f"the oscillation validation of this report ({f.name})")
     except (OSError, KeyError, TypeError, ValueError):

@@ -1,0 +1,113 @@
+"""issue 15, Rayleigh in 2D on large drops (slow suite): the oscillation
+validation's lattice discs (validation._lattice_drops: a square lattice at
+the liquid's spacing in the formed drops' interior state, the density field
+preset, relaxed with the thermostat), settled before the kick, their n = 2
+frequency against Rayleigh's law and against the elastic-capillary model
+omega^2 = omega_R^2 + omega_G^2 with the periodic block's C' in the same
+state (validation.shear_modulus.shear_wave), the damping against issue 15's
+10% of 4 nu / R^2.
+
+sigma is the Laplace law's planar-limit fit through the full mode's 2D drops,
+as the report's oscillation section takes it.  Measured (one thread,
+deterministic): R = 15 (1281 particles): core pressures 0.1265, 0.1244,
+0.1239, 0.1243 at 0.2-0.65 R (2.1% spread), R drift 7e-7 over t = 20;
+omega / omega_R = 1.994 +- 0.009 against the model's 2.082 (the G the
+frequency needs: 0.453 against the block's C' = 0.507), gamma = 0.60 x
+4 nu / R^2.  RADII are the discs measured so; the full mode's R = 40 disc
+is not among them (not run yet).  With $SPH_SURFACE_CACHE a report's
+work/_surface_drops the formed drops, relaxed discs and kicked records are
+read back (their names carry hashes of the whole set-up); fresh, about 20
+minutes on a free core.
+"""
+import os
+import pathlib
+
+import numpy as np
+import pytest
+
+from pysph_front.analysis import surface as asf
+from pysph_front.validation import laplace, oscillation
+
+pytestmark = pytest.mark.filterwarnings("ignore::pysph_front.SphWarning")
+
+RADII = (15.0,)
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    folder = os.environ.get("SPH_SURFACE_CACHE")
+    return pathlib.Path(folder) if folder else tmp_path_factory.mktemp("work") / "_surface_drops"
+
+
+@pytest.fixture(scope="module")
+def sigma(cache):
+    pts = laplace.measure("full", dims=(2,), cache=cache)[2]["points"]
+    f = asf.laplace_fit_planar([p["R"] for p in pts], [p["dp"] for p in pts],
+                               [p["dp_err"] for p in pts], 2)
+    return f["sigma"], f["sigma_err"]
+
+
+@pytest.fixture(scope="module")
+def discs(sigma, cache):
+    modulus = oscillation.disc_modulus(2, "full", cache.parent / "oscillation", cache)
+    return {r0: oscillation.measure_disc(2, r0, "full", sigma[0], sigma[1], modulus, cache)
+            for r0 in RADII}
+
+
+def _print(d):
+    s, m, f = d["settle"], d["model"], d["fit"]
+    print(f"R = {d['R']:.2f}: core pressures {np.round(s['core_pressures'], 4)}, spread "
+          f"{s['pressure_spread']:.3f}, drift {s['radius_drift']:.2e}; omega = {f['omega']:.5f} "
+          f"+- {f['omega_err']:.5f}, ratio {d['ratio']:.3f}, model {m['ratio_pred']:.3f}; gamma "
+          f"{f['gamma']:.5f} (viscous {d['gamma_visc']:.5f})")
+
+
+def test_the_measured_discs_are_in_the_full_mode():
+    assert set(RADII) <= set(oscillation.DISCS["full"][2])
+    assert max(oscillation.DISCS["full"][2]) >= 40          # the size issue 15 names
+
+
+@pytest.mark.parametrize("r0", RADII)
+def test_the_disc_is_settled_before_the_kick(discs, r0):
+    """The bulk pressure the same within 5% of dp at 0.2-0.65 R and R steady
+    to 1e-3 over the window after the relaxation (a formed 70 or 90 block
+    was not, at t = 150)."""
+    d = discs[r0]
+    _print(d)
+    assert d["settle"]["settled"], d["settle"]
+    assert abs(d["fit"]["offset"]) < 1e-3 * d["R"]           # no set: it does not yield
+
+
+@pytest.mark.parametrize("r0", RADII)
+def test_the_frequency_is_the_elastic_capillary_one(discs, r0):
+    """omega^2 = omega_R^2 + omega_G^2 with the block's C' within two combined
+    standard errors (the frequency's and the model's: sigma's and G's, the
+    last the difference of G from the stress field and from the wave)."""
+    d = discs[r0]
+    _print(d)
+    assert d["model"]["ok"], d["model"]
+    assert d["model"]["omega_G2_measured"] > 0.5 * d["model"]["omega_G2_model"]
+
+
+#: issue 15's targets on the discs, each missed with its measured cause
+MISSED = {
+    "rayleigh": "issue 15 not met: the lattice disc is an elastic solid; its n = 2 mode runs at "
+                "sqrt(omega_R^2 + omega_G^2) with the lattice's C' = 0.51 (R = 15: omega/omega_R "
+                "= 1.99, the model 2.08), and the elastic term grows against capillarity with R",
+    "damping": "issue 15 not met: the disc decays at 0.60 x 4 nu/R^2 (R = 15); the block in "
+               "the same state has a shear viscosity 0.78 eta in the mode's strain "
+               "(shear_modulus.shear_wave's stress fit), which accounts for part of it"}
+
+
+@pytest.mark.parametrize("target", [pytest.param(k, marks=pytest.mark.xfail(strict=True, reason=v))
+                                    for k, v in MISSED.items()])
+@pytest.mark.parametrize("r0", RADII)
+def test_issue_targets_on_the_large_disc(discs, r0, target):
+    """omega / omega_R within 3% of 1 (the law at this R; issue 15's target
+    for the extrapolation), gamma within 10% of 4 nu / R^2."""
+    d = discs[r0]
+    _print(d)
+    if target == "rayleigh":
+        assert abs(d["ratio"] - 1) <= oscillation.TARGET_RATIO, d["ratio"]
+    else:
+        assert abs(d["fit"]["gamma"] / d["gamma_visc"] - 1) <= oscillation.TARGET_DAMPING
