@@ -99,7 +99,7 @@ if have_mpi
   mpi_env = environment({'OMPI_ALLOW_RUN_AS_ROOT': '1', 'OMPI_ALLOW_RUN_AS_ROOT_CONFIRM': '1',
                          'OMPI_MCA_rmaps_base_oversubscribe': '1'})
   foreach np : [1, 2, 3, 4]
-    foreach what : ['match', 'deterministic', 'faults']
+    foreach what : ['match', 'deterministic', 'overlap', 'overlap_deterministic', 'faults']
       test('mpi_@0@_@1@'.format(what, np), mpirun,
            args: ['--oversubscribe', '-np', np.to_string(), mpi_test_exe, what],
            env: mpi_env, suite: 'mpi', timeout: 600, is_parallel: false)

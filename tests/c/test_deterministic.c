@@ -23,6 +23,12 @@
  *   refusals     on with smoothing = per_particle, and with wall particles:
  *                SPH_ERR_OPTION at sph_init, naming both
  *   off          the default; sph_get_option says off
+ *   halo_overlap in one process every halo is a periodic image, filled
+ *                when its copy begins: on gives off's bits (its pair
+ *                walks, in segments with the backend's progress between
+ *                them, and its begun copies change nothing), with and
+ *                without deterministic, 1 and 2 threads, every term set
+ *                (the MPI suite's overlap cases test it over processes)
  */
 #include <math.h>
 #include <stdint.h>
@@ -132,6 +138,7 @@ typedef struct run_opts {
     const char *deterministic;
     double resort_every, skin;
     int terms; /* 0: the defaults; 1, 2: the other term sets */
+    const char *halo_overlap; /* NULL: the default */
 } run_opts;
 
 typedef struct state {
@@ -194,6 +201,8 @@ static void run(const run_opts *o, int steps, state *st)
     CHECK_OK(sph_set_param(sim, "skin", o->skin));
     if (o->deterministic)
         CHECK_OK(sph_set_option(sim, "deterministic", o->deterministic));
+    if (o->halo_overlap)
+        CHECK_OK(sph_set_option(sim, "halo_overlap", o->halo_overlap));
     set_terms(sim, o->terms);
     if (o->periodic) {
         CHECK_OK(sph_set_option(sim, "periodic", dim == 3 ? "xyz" : "xy"));
@@ -301,7 +310,8 @@ static size_t runs_differ(const run_opts *a, const run_opts *b, int verbose)
  * nothing otherwise). */
 static void test_threads_and_order(void)
 {
-    const run_opts base2 = {2, 40, 1, 0, "on", 0, 0.1, 0}, base3 = {3, 10, 1, 1, "on", 0, 0.1, 0};
+    const run_opts base2 = {2, 40, 1, 0, "on", 0, 0.1, 0, NULL},
+                   base3 = {3, 10, 1, 1, "on", 0, 0.1, 0, NULL};
     struct {
         const char *what;
         const run_opts *base;
@@ -328,7 +338,7 @@ static void test_agreement(void)
 {
     for (int terms = 0; terms < 3; terms++) {
         state on, off;
-        run_opts o = {2, 30, 1, terms == 2, "on", 0, 0.1, terms};
+        run_opts o = {2, 30, 1, terms == 2, "on", 0, 0.1, terms, NULL};
         run(&o, 20, &on);
         o.deterministic = "off";
         run(&o, 20, &off);
@@ -415,6 +425,27 @@ static void test_refusals(void)
     sph_sim_destroy(&sim);
 }
 
+static void test_halo_overlap(void)
+{
+    const run_opts base[] = {{2, 40, 1, 0, NULL, 0, 0.1, 0, NULL},
+                             {2, 40, 2, 1, NULL, 0, 0.1, 1, NULL},
+                             {2, 40, 1, 1, "on", 0, 0.1, 2, NULL},
+                             {3, 10, 2, 1, "on", 0, 0.1, 1, NULL},
+                             {3, 10, 1, 0, NULL, 0, 0.0, 2, NULL}};
+    for (size_t k = 0; k < sizeof base / sizeof base[0]; k++) {
+        run_opts on = base[k];
+        on.halo_overlap = "on";
+        size_t d = runs_differ(&base[k], &on, 1);
+        CHECK_MSG(d == 0, "halo_overlap on against off, variant %zu: %zu values differ", k, d);
+    }
+    sph_sim *sim;
+    char buf[16];
+    CHECK_OK(sph_sim_create(2, &sim));
+    CHECK_OK(sph_get_option(sim, "halo_overlap", buf, sizeof buf));
+    CHECK(strcmp(buf, "off") == 0);
+    sph_sim_destroy(&sim);
+}
+
 int main(void)
 {
     test_exact_sums();
@@ -422,5 +453,6 @@ int main(void)
     test_threads_and_order();
     test_agreement();
     test_mirror_pair();
+    test_halo_overlap();
     return check_summary();
 }

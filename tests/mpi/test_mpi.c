@@ -16,6 +16,18 @@
  *                     steps, with a re-sort and a repartition every 4);
  *                     the NAME_hvar cases and the wall cases refused
  *                     (SPH_ERR_OPTION on every process)
+ *   test_mpi overlap  the match cases with option halo_overlap on in the
+ *                     MPI run (the copies before the gradient and force
+ *                     passes overlapped with the pairs among local
+ *                     particles): every field within 1e-12 of the serial
+ *                     run, as for match; and the overlapped path taken
+ *                     (more MPI calls in a step than with it off: each
+ *                     copy's begin and end)
+ *   test_mpi overlap_deterministic
+ *                     the same with option deterministic on too: bit for
+ *                     bit the serial run's, so the overlap changes no bit
+ *                     of the deterministic MPI run (whole rows are walked
+ *                     before or after the copy completes)
  *   test_mpi faults   a bad input on one process only: the same status and
  *                     message on every process, no deadlock, and the
  *                     simulation still usable (or, for a blow-up, its last
@@ -534,7 +546,24 @@ static void check_wall_shares(sph_sim *sim, const test_case *c)
                any_walls_only ? "yes" : "no");
 }
 
-static void run_match(const char *name, int deterministic)
+/* MPI calls of one process in sph_init and one step of case c, with
+ * option halo_overlap on or off. */
+static long calls_in_one_step(const test_case *c, int overlap)
+{
+    sph_sim *sim = NULL;
+    CHECK_ALL(sph_sim_create_mpi(MPI_COMM_WORLD, c->dim, &sim) == 0, "create_mpi");
+    CHECK_ALL(setup(sim, c, 1.0) == 0, "setup: %s", sph_last_error(sim));
+    CHECK_ALL(sph_set_option(sim, "halo_overlap", overlap ? "on" : "off") == 0, "%s",
+              sph_last_error(sim));
+    CHECK_ALL(add_share(sim, c) == 0 && sph_init(sim) == 0 && sph_step(sim, 1) == 0,
+              "run: %s", sph_last_error(sim));
+    sph_mpi_stats st = {.size = sizeof st};
+    CHECK_ALL(sph_mpi_get_stats(sim, &st) == 0, "stats: %s", sph_last_error(sim));
+    sph_sim_destroy(&sim);
+    return st.mpi_calls;
+}
+
+static void run_match(const char *name, int deterministic, int overlap)
 {
     test_case c;
     if (make_case(name, &c)) {
@@ -582,6 +611,8 @@ static void run_match(const char *name, int deterministic)
     CHECK_ALL(setup(sim, &c, 1.0) == 0, "setup: %s", sph_last_error(sim));
     if (deterministic)
         CHECK_ALL(sph_set_option(sim, "deterministic", "on") == 0, "%s", sph_last_error(sim));
+    if (overlap)
+        CHECK_ALL(sph_set_option(sim, "halo_overlap", "on") == 0, "%s", sph_last_error(sim));
     CHECK_ALL(add_share(sim, &c) == 0, "add: %s", sph_last_error(sim));
     rc = sph_init(sim);
     CHECK_ALL(rc == 0, "init: %s", sph_last_error(sim));
@@ -597,8 +628,8 @@ static void run_match(const char *name, int deterministic)
     if (c.n < (size_t)nproc)
         CHECK_ALL(fewest == 0, "%s: some process owns no particle", name);
     if (rank == 0)
-        printf("case %s (%zu particles, %d processes; fewest on a process: %lu)\n", name, c.n,
-               nproc, fewest);
+        printf("case %s (%zu particles, %d processes; fewest on a process: %lu)%s\n", name,
+               c.n, nproc, fewest, overlap ? ", halo_overlap on" : "");
     if (c.nw)
         check_wall_shares(sim, &c);
     for (int k = 0; k < 3; k++) {
@@ -664,6 +695,15 @@ static void run_match(const char *name, int deterministic)
         snap_free(&par[k]);
     sph_sim_destroy(&sim);
     CHECK_ALL(sim == NULL, "destroy clears the handle");
+    /* the overlapped copies ran (per_particle h keeps its own exchanges;
+     * on one process there is nothing to overlap) */
+    if (overlap && nproc > 1 && !c.hvar) {
+        long on = calls_in_one_step(&c, 1), off = calls_in_one_step(&c, 0);
+        CHECK_ALL(on > off, "%s: %ld MPI calls with halo_overlap on, %ld off", name, on, off);
+        if (rank == 0)
+            printf("  %s: %ld MPI calls in init + 1 step with halo_overlap on, %ld off\n", name,
+                   on, off);
+    }
     free_case(&c);
 }
 
@@ -927,7 +967,9 @@ int main(int argc, char **argv)
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &nproc);
     const char *what = argc > 1 ? argv[1] : "match";
-    if (!strcmp(what, "match") || !strcmp(what, "deterministic")) {
+    const int overlap = !strncmp(what, "overlap", 7);
+    const int determ = !strcmp(what, "deterministic") || !strcmp(what, "overlap_deterministic");
+    if (!strcmp(what, "match") || determ || overlap) {
         const char *cases[] = {"1d_periodic",     "2d_drop",        "2d_periodic_x",
                                "3d_drop",         "3d_periodic",    "three_particles",
                                "2d_all_on_root",  "1d_crossing",    "2d_drop_hvar",
@@ -936,7 +978,7 @@ int main(int argc, char **argv)
                                "2d_box",           "2d_cavity",      "walls_few"};
         for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
             if (argc <= 2 || !strcmp(argv[2], cases[k]))
-                run_match(cases[k], !strcmp(what, "deterministic"));
+                run_match(cases[k], determ, overlap);
     } else if (!strcmp(what, "faults")) {
         run_faults();
     } else if (!strcmp(what, "snapshot")) {
@@ -946,8 +988,8 @@ int main(int argc, char **argv)
         run_snapshot("2d_box");
     } else {
         if (rank == 0)
-            fprintf(stderr, "usage: test_mpi match [CASE] | deterministic [CASE] | faults | "
-                            "snapshot\n");
+            fprintf(stderr, "usage: test_mpi match [CASE] | deterministic [CASE] | overlap "
+                            "[CASE] | overlap_deterministic [CASE] | faults | snapshot\n");
         MPI_Finalize();
         return 2;
     }

@@ -70,6 +70,8 @@ SPH_API void sph_sim_destroy(sph_sim **simp)
     for (int t = 0; t < SPH_MAX_THREADS; t++) {
         free(sim->pairs[t].ij);
         free(sim->pairs_far[t].ij);
+        free(sim->pairs_rem[t].ij);
+        free(sim->pairs_far_rem[t].ij);
         free(sim->verlet.cand[t].ij);
     }
     for (int d = 0; d < 3; d++)

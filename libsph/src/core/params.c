@@ -258,6 +258,7 @@ static const char *const wall_slip_choices[] = {"no_slip", "free_slip", NULL};
 static const char *const smoothing_choices[] = {"global", "per_particle", NULL};
 static const char *const viscosity_choices[] = {"stress", "morris", NULL};
 static const char *const deterministic_choices[] = {"off", "on", NULL};
+static const char *const halo_overlap_choices[] = {"off", "on", NULL};
 
 #define OOFF(field) offsetof(sim_options, field)
 static const option_row option_table[] = {
@@ -295,6 +296,12 @@ static const option_row option_table[] = {
      "order) or on (every particle sums its own pair terms in its partners' id order, and "
      "global sums are exact: bit-identical results for any thread count, MPI process count "
      "and particle order, at about twice the pair cost; smoothing = global, no walls)"},
+    {"halo_overlap", OOFF(halo_overlap), halo_overlap_choices, 0, 1,
+     "halo exchanges with MPI: off (each copy into the halos completes before the pass that "
+     "reads it) or on (the copies before the gradient and force passes are non-blocking, "
+     "overlapped with the pairs among this process's own particles; the sums then run in "
+     "another order, within rounding; bit-identical to off with deterministic = on; "
+     "smoothing = global, per_particle keeps its own exchanges)"},
 };
 #define NOPTION (sizeof option_table / sizeof option_table[0])
 

@@ -83,6 +83,10 @@ typedef struct sim_options {
                                     exact global sums (physics/
                                     passes_ordered.h): bits independent of
                                     threads, ranks and particle order      */
+    int halo_overlap;            /* 1: the halo copies before the gradient
+                                    and force passes overlap their pairs
+                                    among local particles (physics/
+                                    passes.c, docs/scaling.md)             */
 } sim_options;
 
 /* Per-particle arrays.  Tensors are stored as dim*dim component arrays
@@ -251,6 +255,9 @@ struct sph_sim {
     size_t thread_buf_len;
     pair_list pairs[SPH_MAX_THREADS];     /* near pairs, one list per thread */
     pair_list pairs_far[SPH_MAX_THREADS]; /* long-support-only pairs         */
+    /* option halo_overlap: the pairs that read a halo the exchange before
+     * a pass fills last (physics/passes.c), walked after it completes */
+    pair_list pairs_rem[SPH_MAX_THREADS], pairs_far_rem[SPH_MAX_THREADS];
     verlet_lists verlet;
     ordered_rows ordered;
     hvar_state hvar;

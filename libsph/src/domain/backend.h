@@ -63,6 +63,21 @@ struct backend_ops {
      * check, one message per pair of processes) instead of count, each of
      * whose latency and wait for the slowest process a step pays. */
     void (*halo_copy_set)(sph_sim *sim, double *const *arr, int count);
+    /* halo_copy_set in two halves, for pair work to run in between (option
+     * halo_overlap, docs/scaling.md): begin fills the halos below
+     * halo_local (periodic images: from this part's own particles) and
+     * starts the transfer of the rest; end waits for it and fills them.
+     * Between the two the caller reads arr only below halo_local and
+     * writes none of them; at most one exchange is begun at a time, and
+     * end without a begun exchange does nothing.  progress lets a begun
+     * transfer advance (called from the pass engine's first thread between
+     * blocks of pairs; nothing where begin did the whole copy). */
+    void (*halo_copy_begin)(sph_sim *sim, double *const *arr, int count);
+    void (*halo_copy_end)(sph_sim *sim);
+    void (*halo_progress)(sph_sim *sim);
+    /* Halos [n_owned, halo_local) are filled by begin itself, those from
+     * halo_local to n_total by end (n_total: every halo is local). */
+    size_t (*halo_local)(const sph_sim *sim);
     /* Partition the owned particles over the parts of the domain and move
      * each to its part (sph_init, and each locality re-sort: no step is
      * under way, so every per-particle array travels). */

@@ -74,6 +74,11 @@ static void cpu_reduce(const sph_sim *sim, double *v, int count, reduce_op op)
     (void)sim, (void)v, (void)count, (void)op;
 }
 
+/* One process: every halo is a periodic image, copied at once. */
+static void cpu_copy_end(sph_sim *sim) { (void)sim; }
+
+static size_t cpu_halo_local(const sph_sim *sim) { return sim->n_total; }
+
 static int cpu_balance(sph_sim *sim)
 {
     (void)sim;
@@ -105,6 +110,10 @@ static const backend_ops cpu_ops = {
     .halo_refresh = halos_refresh,
     .halo_copy = halos_copy,
     .halo_copy_set = halos_copy_set,
+    .halo_copy_begin = halos_copy_set,
+    .halo_copy_end = cpu_copy_end,
+    .halo_progress = cpu_copy_end,
+    .halo_local = cpu_halo_local,
     .balance = cpu_balance,
     .agree = cpu_agree,
     .destroy = cpu_destroy,

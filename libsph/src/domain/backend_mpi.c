@@ -68,6 +68,10 @@ static const backend_ops mpi_ops = {
     .halo_refresh = mpi_halo_refresh,
     .halo_copy = mpi_halo_copy,
     .halo_copy_set = mpi_halo_copy_set,
+    .halo_copy_begin = mpi_halo_copy_begin,
+    .halo_copy_end = mpi_halo_copy_end,
+    .halo_progress = mpi_halo_progress,
+    .halo_local = mpi_halo_local,
     .balance = mpi_balance,
     .agree = mpi_agree,
     .destroy = mpi_destroy,
@@ -88,6 +92,8 @@ int backend_mpi_attach(sph_sim *sim, MPI_Comm comm)
     sim->backend = &mpi_ops;
     if (MPI_Comm_dup(comm, &p->comm) != MPI_SUCCESS)
         return sim_fail(sim, SPH_ERR_STATE, "sph_sim_create_mpi: MPI_Comm_dup failed");
+    MPI_Query_thread(&p->thread_level);
+    p->plan.req = MPI_REQUEST_NULL;
     MPI_Comm_rank(p->comm, &p->rank);
     MPI_Comm_size(p->comm, &p->size);
     MPI_Type_contiguous(MPI_MSG_LEN, MPI_DOUBLE, &p->msg_type);

@@ -353,3 +353,87 @@ void mpi_halo_copy_set(sph_sim *sim, double *const *arr, int count)
         copy_group(sim, mpi_part_of(sim), arr + j0,
                    count - j0 < STATE_DOUBLES ? count - j0 : STATE_DOUBLES);
 }
+
+/* ---- a copy in two halves (option halo_overlap) ---------------------------
+ *
+ * begin: the status check, the periodic images (from owned particles), the
+ * arrays packed per halo, MPI_Ialltoallv posted; end: MPI_Wait and the
+ * unpacking into the halos from halo_local on.  Between them the caller's
+ * pair work touches only particles below halo_local, and progress
+ * (MPI_Test, from the pass engine's first thread) lets OpenMPI's
+ * non-blocking collective move its messages along meanwhile: without it
+ * the transfer would wait for the first MPI call, the end. */
+
+size_t mpi_halo_local(const sph_sim *sim)
+{
+    return sim->n_owned + mpi_part_of(sim)->plan.n_images;
+}
+
+void mpi_halo_copy_begin(sph_sim *sim, double *const *arr, int count)
+{
+    mpi_part *p = mpi_part_of(sim);
+    mpi_halo_plan *pl = &p->plan;
+    const size_t nj = count > 0 ? (size_t)count : 0;
+    /* more arrays than the plan keeps, or no room for one message of all:
+     * the copy at once (which needs no more than the state's buffers) */
+    if (count > MPI_PENDING_MAX || count <= 0 ||
+        grow((void **)&pl->buf, &pl->buf_cap, nj * (pl->n_send + 1), sizeof(double)) ||
+        grow((void **)&pl->recv, &pl->recv_cap, nj * (pl->n_recv + 1), sizeof(double))) {
+        mpi_halo_copy_set(sim, arr, count);
+        return;
+    }
+    if (mpi_sync(sim, SPH_OK, 0) >= 0)
+        return;
+    const size_t no = sim->n_owned;
+    for (size_t j = 0; j < nj; j++)
+        for (size_t k = 0; k < pl->n_images; k++)
+            arr[j][no + k] = arr[j][sim->halo_src[k]];
+    for (size_t k = 0; k < pl->n_send; k++)
+        for (size_t j = 0; j < nj; j++)
+            pl->buf[nj * k + j] = arr[j][pl->send_idx[k]];
+    scale_counts(p, count); /* kept until the end: MPI reads them meanwhile */
+    for (size_t j = 0; j < nj; j++)
+        pl->pend_arr[j] = arr[j];
+    pl->nj = count;
+    double t0 = MPI_Wtime();
+    MPI_Ialltoallv(pl->buf, pl->count_scaled, pl->displ_scaled, MPI_DOUBLE, pl->recv,
+                   pl->rcount_scaled, pl->rdispl_scaled, MPI_DOUBLE, p->comm, &pl->req);
+    mpi_cost(sim, t0, (double)(nj * pl->n_send * sizeof(double)));
+    pl->pending = 1;
+    pl->complete = 0;
+}
+
+void mpi_halo_progress(sph_sim *sim)
+{
+    mpi_part *p = mpi_part_of(sim);
+    mpi_halo_plan *pl = &p->plan;
+    if (!pl->pending || pl->complete)
+        return;
+    /* the first thread of a team calls MPI only where MPI allows it */
+    int main_thread = 0;
+    MPI_Is_thread_main(&main_thread);
+    if (!main_thread || (p->thread_level < MPI_THREAD_FUNNELED &&
+                         sim->backend->thread_count(sim) > 1))
+        return;
+    double t0 = MPI_Wtime();
+    MPI_Test(&pl->req, &pl->complete, MPI_STATUS_IGNORE);
+    p->costs.seconds += MPI_Wtime() - t0; /* its time; the calls count the
+                                             begin and the end */
+}
+
+void mpi_halo_copy_end(sph_sim *sim)
+{
+    mpi_part *p = mpi_part_of(sim);
+    mpi_halo_plan *pl = &p->plan;
+    if (!pl->pending)
+        return;
+    double t0 = MPI_Wtime();
+    if (!pl->complete)
+        MPI_Wait(&pl->req, MPI_STATUS_IGNORE);
+    mpi_cost(sim, t0, 0.0);
+    pl->pending = 0;
+    const size_t nj = (size_t)pl->nj, h0 = sim->n_owned + pl->n_images;
+    for (size_t k = 0; k < pl->n_recv; k++)
+        for (size_t j = 0; j < nj; j++)
+            pl->pend_arr[j][h0 + k] = pl->recv[nj * k + j];
+}

@@ -12,6 +12,10 @@ int mpi_halo_build(sph_sim *sim);
 void mpi_halo_refresh(sph_sim *sim);
 void mpi_halo_copy(sph_sim *sim, double *arr);
 void mpi_halo_copy_set(sph_sim *sim, double *const *arr, int count);
+void mpi_halo_copy_begin(sph_sim *sim, double *const *arr, int count);
+void mpi_halo_copy_end(sph_sim *sim);
+void mpi_halo_progress(sph_sim *sim);
+size_t mpi_halo_local(const sph_sim *sim);
 void mpi_halo_free(mpi_halo_plan *plan);
 
 #endif

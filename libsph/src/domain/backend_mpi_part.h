@@ -26,6 +26,10 @@
 #define MPI_MSG_VALUES 16
 #define MPI_MSG_LEN (2 + MPI_MSG_VALUES)
 
+/* Arrays one begun halo copy takes (more: halo_copy_begin copies them at
+ * once, as halo_copy_set). */
+#define MPI_PENDING_MAX 32
+
 /* The halos of one build: [n_owned, n_owned + n_images) are periodic
  * images of this process's own particles (sim->halo_src, halo_shift as in
  * the CPU backend), then the particles received from each process q in
@@ -45,6 +49,11 @@ typedef struct mpi_halo_plan {
     double *recv;                /* receive unpacking */
     size_t recv_cap;
     double *boxes;               /* every process's box: lo[3], hi[3] */
+    /* a begun copy (halo_copy_begin .. halo_copy_end): its request, its
+     * arrays, whether MPI_Test has seen it complete */
+    MPI_Request req;
+    int pending, complete, nj;
+    double *pend_arr[MPI_PENDING_MAX];
 } mpi_halo_plan;
 
 /* What the part's exchanges have cost (sph_mpi_get_stats). */
@@ -83,6 +92,9 @@ typedef struct mpi_part {
     int abort_root;              /* the process whose message wins        */
     int ids_global;              /* ids numbered over all processes       */
     int set_up;                  /* set-up checked, Zoltan configured     */
+    int thread_level;            /* MPI_Query_thread: whether the pass
+                                    engine's first thread may call MPI
+                                    while the others work                 */
     struct Zoltan_Struct *zz;
     mpi_halo_plan plan;
     mpi_costs costs;

@@ -100,6 +100,13 @@ typedef struct pass_ctx {
     int nt;                       /* threads of this evaluation            */
     pair_list *list;              /* this thread's near pairs (r < r_h)    */
     pair_list *far;               /* its pairs with r_h <= r < r_H         */
+    /* option halo_overlap (passes.c): the pairs with a particle at or
+     * above n_local (a halo that the copy before a pass fills last) go to
+     * these two lists instead, walked after that copy has completed;
+     * n_local = SIZE_MAX when the option is off (no pair goes there) */
+    int overlap;
+    size_t n_local;
+    pair_list *list_rem, *far_rem;
     int verlet;                   /* the density pass walks cand, not cells */
     pair_list *cand;              /* this thread's Verlet candidates       */
     int list_failed;              /* out of memory growing the list        */
@@ -147,6 +154,10 @@ typedef struct force_sums {
 
 /* The kinds of pair pass, for the field lists of the engine. */
 typedef enum pass_kind { PASS_DENSITY, PASS_GRADIENT, PASS_FORCE } pass_kind;
+
+/* Which pairs of its lists a gradient or force pass walks (option
+ * halo_overlap): all, those among local particles, or the rest. */
+typedef enum pass_phase { PHASE_ALL, PHASE_LOCAL, PHASE_REMOTE } pass_phase;
 
 /* Append field to a pass's list f (capacity cap, n used); a list that would
  * overflow marks *n = cap + 1, which the engine reports. */

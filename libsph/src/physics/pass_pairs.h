@@ -16,6 +16,7 @@
 #include "physics/pass_ctx.h"
 #include "physics/terms.h"
 #include "physics/verlet.h"
+#include "domain/backend.h"
 
 /* ---- the pair bodies ------------------------------------------------------ */
 
@@ -57,7 +58,11 @@ PAIR_INLINE void density_pair(pass_ctx *c, size_t i, size_t j, double r2,
         c->min_i = i;
         c->min_j = j;
     }
-    pair_list_push(c, r2 < c->r2h ? c->list : c->far, i, j);
+    /* gather (option deterministic): whole rows change lists, in
+     * passes_ordered.c, so that no particle's sum changes order */
+    const int rem = !gather && (i >= c->n_local || j >= c->n_local);
+    pair_list_push(c, r2 < c->r2h ? (rem ? c->list_rem : c->list) : (rem ? c->far_rem : c->far),
+                   i, j);
     const int aj = !gather && j < c->no;
     const double r = k->r;
     DENSITY_TERMS(CALL_DENSITY)
@@ -325,6 +330,33 @@ PAIR_INLINE void pair_kernels_chunk(const pass_ctx *c, const double *r2, size_t 
  * pairs, force on the far pairs; dim 1 to 3), compiled for each x86-64
  * level, and their tables by dim - 1: P##gradient, P##force, P##force_far. */
 typedef void (*list_pass)(pass_ctx *, const pair_list *);
+
+/* Pairs between two calls of the backend's halo_progress. */
+#define WALK_SEGMENT 1024
+
+/* fn over list l; with progress (a simulation whose halo copy is under
+ * way, option halo_overlap) in segments of about WALK_SEGMENT pairs, each
+ * cut where a particle's row of pairs ends, with halo_progress between
+ * them.  A walk flushes a row's sums where its row ends, so the segments
+ * change no bit of any sum. */
+static inline void passes_walk_local(pass_ctx *c, const pair_list *l, list_pass fn,
+                                     sph_sim *progress)
+{
+    if (!progress) {
+        fn(c, l);
+        return;
+    }
+    const uint32_t *ij = l->ij;
+    for (size_t k0 = 0; k0 < l->n;) {
+        size_t k1 = k0 + WALK_SEGMENT < l->n ? k0 + WALK_SEGMENT : l->n;
+        while (k1 < l->n && ij[2 * k1] == ij[2 * (k1 - 1)])
+            k1++;
+        const pair_list seg = {(uint32_t *)(ij + 2 * k0), k1 - k0, 0};
+        fn(c, &seg);
+        progress->backend->halo_progress(progress);
+        k0 = k1;
+    }
+}
 #define DEFINE_LIST_PASS(NAME, KIND, DIM, NEAR, GATHER)                 \
     SPH_PAIR_CLONES static void NAME(pass_ctx *c, const pair_list *l) \
     {                                                                   \

@@ -111,6 +111,12 @@ void passes_ctx_init(pass_ctx *c, sph_sim *sim)
     c->far = &sim->pairs_far[0];
     c->verlet = verlet_on(sim);
     c->cand = &sim->verlet.cand[0];
+    /* the option's split of the pairs (smoothing = per_particle runs its
+     * own passes and exchanges, physics/hvar.c) */
+    c->overlap = sim->opt.halo_overlap && sim->opt.smoothing == SMOOTHING_GLOBAL;
+    c->n_local = c->overlap ? sim->backend->halo_local(sim) : SIZE_MAX;
+    c->list_rem = &sim->pairs_rem[0];
+    c->far_rem = &sim->pairs_far_rem[0];
     /* every pass's field list fits (sets c->fields_overflow otherwise, which
      * the driver reports before any pass runs) */
     double **f[PASS_MAX_FIELDS];
@@ -290,8 +296,11 @@ PAIR_INLINE void density_share(const neighbour_grid *g, pass_ctx *shared, size_t
      * (false sharing: it made the density pass as slow on 2 threads as on
      * 1). */
     pair_list near = *shared->list, far = *shared->far;
+    pair_list near_rem = *shared->list_rem, far_rem = *shared->far_rem;
     local.list = &near;
     local.far = &far;
+    local.list_rem = &near_rem;
+    local.far_rem = &far_rem;
     if (c->verlet)
         density_candidates(g, c, c->cand, dim);
     else
@@ -302,6 +311,8 @@ PAIR_INLINE void density_share(const neighbour_grid *g, pass_ctx *shared, size_t
     shared->list_failed = local.list_failed;
     *shared->list = near;
     *shared->far = far;
+    *shared->list_rem = near_rem;
+    *shared->far_rem = far_rem;
 }
 
 #define DEFINE_DENSITY_PASS(NAME, DIM)                                                   \
@@ -320,20 +331,35 @@ static const cell_range_pass density_passes[3] = {density_cells_1, density_cells
                                                   density_cells_3};
 
 /* The density pass walks cells c0..c1 and records the interacting pairs;
- * the later passes walk that record (the same pairs in the same order). */
+ * the later passes walk that record (the same pairs in the same order):
+ * with option halo_overlap the pairs among local particles (phase
+ * PHASE_LOCAL), the rest after the halo copy has completed (PHASE_REMOTE),
+ * else both lists (PHASE_ALL: the second is empty). */
 static void serial_pass(const neighbour_grid *g, pass_ctx *c, pass_kind kind, size_t c0,
-                        size_t c1)
+                        size_t c1, pass_phase phase, sph_sim *progress)
 {
     const int d = c->dim - 1;
     if (kind == PASS_DENSITY) {
-        c->list->n = 0;
-        c->far->n = 0;
+        c->list->n = c->far->n = 0;
+        c->list_rem->n = c->far_rem->n = 0;
         density_passes[d](g, c, c0, c1);
-    } else if (kind == PASS_GRADIENT) {
-        half_gradient[d](c, c->list);          /* the far pairs have no gradient */
-    } else {
-        half_force[d](c, c->list);
-        half_force_far[d](c, c->far);
+        return;
+    }
+    if (phase != PHASE_REMOTE) {
+        if (kind == PASS_GRADIENT) { /* the far pairs have no gradient */
+            passes_walk_local(c, c->list, half_gradient[d], progress);
+        } else {
+            passes_walk_local(c, c->list, half_force[d], progress);
+            passes_walk_local(c, c->far, half_force_far[d], progress);
+        }
+    }
+    if (phase != PHASE_LOCAL) {
+        if (kind == PASS_GRADIENT) {
+            half_gradient[d](c, c->list_rem);
+        } else {
+            half_force[d](c, c->list_rem);
+            half_force_far[d](c, c->far_rem);
+        }
     }
 }
 
@@ -344,6 +370,7 @@ typedef struct pass_job {
     sph_sim *sim;
     pass_ctx *c;
     pass_kind kind;
+    pass_phase phase;
     int nf;
     double **fields[PASS_MAX_FIELDS];
     double min_r2[SPH_MAX_THREADS];
@@ -361,20 +388,24 @@ static void pass_share(void *ctx, int t, int nt)
     lc.list = &sim->pairs[t];
     lc.far = &sim->pairs_far[t];
     lc.cand = &sim->verlet.cand[t];
+    lc.list_rem = &sim->pairs_rem[t];
+    lc.far_rem = &sim->pairs_far_rem[t];
     if (t > 0) {
         double **mine[PASS_MAX_FIELDS];
         pass_fields(&lc, job->kind, &lc.o, mine);
         for (int k = 0; k < job->nf; k++) {
             *mine[k] = sim->thread_buf[t - 1] + (size_t)k * no;
-            memset(*mine[k], 0, no * sizeof(double));
+            if (job->phase != PHASE_REMOTE) /* which adds to the local phase's */
+                memset(*mine[k], 0, no * sizeof(double));
         }
     }
     size_t per = (g->ncells + (size_t)nt - 1) / (size_t)nt;
     size_t c0 = (size_t)t * per, c1 = c0 + per < g->ncells ? c0 + per : g->ncells;
     if (job->kind == PASS_DENSITY)
-        lc.list->n = lc.far->n = 0;
+        lc.list->n = lc.far->n = lc.list_rem->n = lc.far_rem->n = 0;
     if (c0 < c1)
-        serial_pass(g, &lc, job->kind, c0, c1);
+        serial_pass(g, &lc, job->kind, c0, c1, job->phase,
+                    t == 0 && job->phase == PHASE_LOCAL ? sim : NULL);
     job->min_r2[t] = lc.min_r2;
     job->min_i[t] = lc.min_i;
     job->min_j[t] = lc.min_j;
@@ -392,10 +423,15 @@ static void pass_reduce_share(void *ctx, int t, int nt)
     thread_buffers_add(job->sim, arrays, job->nf, job->c->nt, t, nt);
 }
 
+/* A pass.  With option halo_overlap a list pass runs in two phases: the
+ * pairs among local particles while the halo copy begun before it is under
+ * way, then (the copy completed) the others, on the same threads' sums,
+ * which are reduced once at the end. */
 static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
 {
     const neighbour_grid *g = &sim->grid;
     const int nt = c->nt;
+    const int split = c->overlap && kind != PASS_DENSITY;
     if (sim->opt.deterministic) { /* the id-ordered rows (passes_ordered.h) */
         passes_ordered_run(sim, c, kind);
         return;
@@ -403,8 +439,16 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
     if (nt <= 1) {
         c->list = &sim->pairs[0];
         c->far = &sim->pairs_far[0];
+        c->list_rem = &sim->pairs_rem[0];
+        c->far_rem = &sim->pairs_far_rem[0];
         c->cand = &sim->verlet.cand[0];
-        serial_pass(g, c, kind, 0, g->ncells);
+        if (!split) {
+            serial_pass(g, c, kind, 0, g->ncells, PHASE_ALL, NULL);
+            return;
+        }
+        serial_pass(g, c, kind, 0, g->ncells, PHASE_LOCAL, sim);
+        sim->backend->halo_copy_end(sim);
+        serial_pass(g, c, kind, 0, g->ncells, PHASE_REMOTE, NULL);
         return;
     }
     pass_job job;
@@ -412,9 +456,17 @@ static void run_pass(sph_sim *sim, pass_ctx *c, pass_kind kind)
     job.c = c;
     job.kind = kind;
     job.nf = pass_fields(c, kind, &c->o, job.fields);
-    if (c->fields_overflow)
+    if (c->fields_overflow) { /* (reported before any pass runs) */
+        sim->backend->halo_copy_end(sim);
         return;
+    }
+    job.phase = split ? PHASE_LOCAL : PHASE_ALL;
     sim->backend->run_threads(sim, nt, pass_share, &job);
+    if (split) {
+        sim->backend->halo_copy_end(sim);
+        job.phase = PHASE_REMOTE;
+        sim->backend->run_threads(sim, nt, pass_share, &job);
+    }
     sim->backend->run_threads(sim, nt, pass_reduce_share, &job);
     for (int t = 0; t < nt; t++) {
         if (job.min_r2[t] < c->min_r2) {
@@ -506,8 +558,10 @@ void passes_gradient(sph_sim *sim, pass_ctx *c)
     /* nothing to do when the fused terms rode in the density pass or no
      * gradient term is on (an inviscid summation-density run): a walk over
      * the near pairs that evaluates the kernel and sums nothing */
-    if (c->fused_continuity || !(0 GRADIENT_TERMS(TERM_ON_ANY)))
+    if (c->fused_continuity || !(0 GRADIENT_TERMS(TERM_ON_ANY))) {
+        sim->backend->halo_copy_end(sim); /* (option halo_overlap) */
         return;
+    }
     double **f[PASS_MAX_FIELDS], *zero[PASS_MAX_FIELDS];
     int nf = pass_fields(c, PASS_GRADIENT, &c->o, f);
     for (int k = 0; k < nf; k++)
@@ -540,7 +594,12 @@ void passes_copy_partner_data(sph_sim *sim, const pass_ctx *c)
     double *h[HALO_MAX_ARRAYS];
     int n = 0;
     HALO_TERMS(PUSH_HALO)
-    sim->backend->halo_copy_set(sim, h, n); /* one exchange for all */
+    /* one exchange for all; with option halo_overlap completed inside the
+     * force pass */
+    if (c->overlap)
+        sim->backend->halo_copy_begin(sim, h, n);
+    else
+        sim->backend->halo_copy_set(sim, h, n);
 }
 
 void passes_force(sph_sim *sim, pass_ctx *c)

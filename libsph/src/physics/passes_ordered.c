@@ -77,16 +77,31 @@ PAIR_INLINE void row_density(pass_ctx *c, const ordered_rows *o, size_t i, i_sum
     }
 }
 
+/* Whether row i has a partner at or above n (a halo the copy before a
+ * pass fills last: option halo_overlap). */
+static inline int row_remote(const ordered_rows *o, size_t i, size_t n)
+{
+    for (size_t q = o->start[i]; q < o->start[i + 1]; q++)
+        if (o->nbr[q] >= n)
+            return 1;
+    return 0;
+}
+
 /* Rows i0 .. i1 - 1 of the density pass, through private copies of the
- * context and of the thread's two lists (as density_share in passes.c). */
+ * context and of the thread's lists (as density_share in passes.c); with
+ * option halo_overlap a row with a partner above n_local goes whole to the
+ * remote lists, so every particle's sum keeps its order. */
 PAIR_INLINE void rows_density(pass_ctx *shared, const ordered_rows *o, size_t i0, size_t i1,
                               closest *best, const int dim)
 {
     pass_ctx local = *shared, *c = &local;
     pair_list near = *shared->list, far = *shared->far;
-    local.list = &near;
-    local.far = &far;
+    pair_list near_rem = *shared->list_rem, far_rem = *shared->far_rem;
+    const int split = c->n_local != SIZE_MAX;
     for (size_t i = i0; i < i1; i++) {
+        const int rem = split && row_remote(o, i, c->n_local);
+        local.list = rem ? &near_rem : &near;
+        local.far = rem ? &far_rem : &far;
         i_sums si = {0};
         if (c->cohesive)
             row_density(c, o, i, &si, best, dim, 1);
@@ -97,6 +112,8 @@ PAIR_INLINE void rows_density(pass_ctx *shared, const ordered_rows *o, size_t i0
     shared->list_failed = local.list_failed;
     *shared->list = near;
     *shared->far = far;
+    *shared->list_rem = near_rem;
+    *shared->far_rem = far_rem;
 }
 
 #define DEFINE_ORDERED_DENSITY(NAME, DIM)                                                 \
@@ -119,6 +136,7 @@ typedef struct ordered_job {
     sph_sim *sim;
     pass_ctx *c;
     pass_kind kind;
+    pass_phase phase;
     size_t row0[SPH_MAX_THREADS + 1]; /* thread t's rows: row0[t] .. row0[t+1]-1 */
     closest best[SPH_MAX_THREADS];
     int list_failed[SPH_MAX_THREADS];
@@ -132,19 +150,31 @@ static void ordered_share(void *ctx, int t, int nt)
     pass_ctx lc = *job->c;
     lc.list = &sim->pairs[t];
     lc.far = &sim->pairs_far[t];
+    lc.list_rem = &sim->pairs_rem[t];
+    lc.far_rem = &sim->pairs_far_rem[t];
+    sph_sim *progress = t == 0 && job->phase == PHASE_LOCAL ? sim : NULL;
     const int d = lc.dim - 1;
     closest *best = &job->best[t];
     best->r2 = HUGE_VAL;
     best->lo = best->hi = INT64_MAX;
     best->i = best->j = 0;
     if (job->kind == PASS_DENSITY) {
-        lc.list->n = lc.far->n = 0;
+        lc.list->n = lc.far->n = lc.list_rem->n = lc.far_rem->n = 0;
         density_fns[d](&lc, &sim->ordered, job->row0[t], job->row0[t + 1], best);
     } else if (job->kind == PASS_GRADIENT) {
-        gather_gradient[d](&lc, lc.list);
+        if (job->phase != PHASE_REMOTE)
+            passes_walk_local(&lc, lc.list, gather_gradient[d], progress);
+        if (job->phase != PHASE_LOCAL)
+            gather_gradient[d](&lc, lc.list_rem);
     } else {
-        gather_force[d](&lc, lc.list);
-        gather_force_far[d](&lc, lc.far);
+        if (job->phase != PHASE_REMOTE) {
+            passes_walk_local(&lc, lc.list, gather_force[d], progress);
+            passes_walk_local(&lc, lc.far, gather_force_far[d], progress);
+        }
+        if (job->phase != PHASE_LOCAL) {
+            gather_force[d](&lc, lc.list_rem);
+            gather_force_far[d](&lc, lc.far_rem);
+        }
     }
     job->list_failed[t] = lc.list_failed;
 }
@@ -177,10 +207,21 @@ void passes_ordered_run(sph_sim *sim, pass_ctx *c, pass_kind kind)
     job.c = c;
     job.kind = kind;
     split_rows(&sim->ordered, sim->n_owned, nt, job.row0);
-    if (nt > 1)
-        sim->backend->run_threads(sim, nt, ordered_share, &job);
-    else
-        ordered_share(&job, 0, 1);
+    /* option halo_overlap: the rows of local partners while the halo copy
+     * is under way, then the others (each thread writes its rows' sums
+     * only, so the phases need no copies) */
+    const int split = c->overlap && kind != PASS_DENSITY;
+    job.phase = split ? PHASE_LOCAL : PHASE_ALL;
+    for (int phase = 0; phase < 1 + split; phase++) {
+        if (phase == 1) {
+            sim->backend->halo_copy_end(sim);
+            job.phase = PHASE_REMOTE;
+        }
+        if (nt > 1)
+            sim->backend->run_threads(sim, nt, ordered_share, &job);
+        else
+            ordered_share(&job, 0, 1);
+    }
     if (kind != PASS_DENSITY)
         return;
     closest all = job.best[0];

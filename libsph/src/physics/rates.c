@@ -12,7 +12,9 @@
  *
  * The terms and the order they run in are physics/terms.h; the loops are
  * physics/passes.c.  Between the passes the driver copies into the halos
- * what the next pass reads of a partner.
+ * what the next pass reads of a partner; with option halo_overlap it
+ * begins those copies and the gradient and force passes complete them
+ * after their pairs among local particles (passes.c).
  */
 #include <math.h>
 #include "domain/backend.h"
@@ -157,7 +159,10 @@ int rates_compute(sph_sim *sim)
     int nd = c.summation ? 3 : 2;
     if (c.walls)
         dens[nd++] = pa->p;
-    sim->backend->halo_copy_set(sim, dens, nd);
+    if (c.overlap) /* completed inside the gradient pass (option halo_overlap) */
+        sim->backend->halo_copy_begin(sim, dens, nd);
+    else
+        sim->backend->halo_copy_set(sim, dens, nd);
 
     passes_gradient(sim, &c);
     passes_finish(sim, &c);
