@@ -5,7 +5,8 @@ apply to it: for `sph info` and `sph run --dry-run`.
 Left out: components beyond the dimension (g_z in 2D, box_min_y in 1D),
 values never set (NaN: the box limits of an open domain, thermostat_T
 without a thermostat), the thermostat's settings when thermostat = none and
-the artificial stress's when artificial_stress = 0, h_eta when smoothing = global.
+the artificial stress's when artificial_stress = 0, h_eta when smoothing = global,
+sdpd_seed when sdpd_kB = 0.
 """
 import math
 
@@ -19,6 +20,7 @@ DEPENDS = {
     "artificial_stress_n": ("artificial_stress", 0.0),
     "artificial_stress_dx": ("artificial_stress", 0.0),
     "h_eta": ("smoothing", "global"),
+    "sdpd_seed": ("sdpd_kB", 0.0),
 }
 
 

@@ -104,6 +104,20 @@ def formed_drop(case, n, t_form, cache=None, **overrides):
     return sim, time.perf_counter() - t0, path
 
 
+#: parameters that only exist for an option which is off at these values: left
+#: out of the cache keys then, so that the runs cached before the option came
+#: (the same physics) still match
+OFF_KEYS = {"sdpd_seed": ("sdpd_kB", 0.0), "sdpd_kB": ("sdpd_kB", 0.0)}
+
+
+def setup_params(sim):
+    """sim's parameters and options for a cache key: sim.params() without
+    the OFF_KEYS whose option is off."""
+    p = sim.params()
+    return {k: v for k, v in p.items() if not (k in OFF_KEYS and p.get(OFF_KEYS[k][0]) ==
+                                                OFF_KEYS[k][1])}
+
+
 def run_cached(sim, tag, t_form, cache=None):
     """Run ``sim`` (set up; initialised or not) to t_form, or read the state
     it reaches there from the snapshot in ``cache`` (a folder or None) named
@@ -118,7 +132,7 @@ def run_cached(sim, tag, t_form, cache=None):
     path = None
     try:
         if cache is not None:
-            h = hashlib.sha1(json.dumps(sim.params(), sort_keys=True, default=str).encode())
+            h = hashlib.sha1(json.dumps(setup_params(sim), sort_keys=True, default=str).encode())
             for f in ("position", "mass", "temperature"):
                 h.update(np.ascontiguousarray(sim.field(f)).tobytes())
             h.update(f"{t_form:.9g}".encode())

@@ -36,7 +36,8 @@ particle shifting (docs/method.md §9.4) on during the wave, and amorphous
 starts relaxed by shifting (the lattice jittered by 0.3 dx, or by 0.5 dx: a
 random point in each cell; shifting A = 12 and eta = 5 during the
 relaxation, both set back before the wave).  Thermal fluctuations
-(smoothed dissipative particle dynamics) are not in libsph.
+(smoothed dissipative particle dynamics, parameter sdpd_kB) are measured on
+the same block in validation.sdpd.
 """
 import json
 import math
@@ -51,7 +52,7 @@ from ..analysis import surface as asf
 from ..run.load import load_case
 from . import LAW, MEASURED, Result, Row, judged
 from . import laplace
-from ._surface import figure, formed_drop, g, pm
+from ._surface import figure, formed_drop, g, pm, setup_params
 
 TITLE = "Shear modulus of the drops' particle arrangement and the n = 2 frequencies"
 ORDER = 51
@@ -207,22 +208,23 @@ def _cached(cache, key):
 
 
 def shear_wave(dim, state, orientation, t_wave, block, s=1.0, jitter=0.0, log=None,
-               label="", cache=None, relax=None, **overrides):
+               label="", cache=None, relax=None, speed=SPEED, **overrides):
     """G and eta_s of the block at ``state`` from one standing shear wave
     (orientation "axis": k along y, "diagonal": k along (1, 1)); with jitter
     the lattice is jittered and relaxed for T_RELAX first, with the libsph
     parameters ``relax`` (a dict, e.g. shifting on and a higher eta) during
-    the relaxation only, set back to the case's before the wave.  With
+    the relaxation only, set back to the case's before the wave.  speed:
+    the wave's velocity amplitude (SPEED; larger against thermal noise).  With
     ``cache`` (a folder) a run of the same set-up is read back, not
     repeated.  Returns a dict."""
     t0 = time.perf_counter()
     sim, L = _block(dim, state, block, s, **overrides)
     try:
-        path, done = _cached(cache, {"params": sim.params(), "state": state, "dim": dim,
+        path, done = _cached(cache, {"params": setup_params(sim), "state": state, "dim": dim,
                                      "orientation": orientation, "t_wave": t_wave,
                                      "block": block, "s": s, "jitter": jitter,
                                      **({"relax": relax} if relax else {}),
-                                     "settings": [SPEED, DT_SAMPLE, T_RELAX, SEED]
+                                     "settings": [speed, DT_SAMPLE, T_RELAX, SEED]
                                      + (["relax_drift"] if jitter else [])})
     except BaseException:
         sim.close()
@@ -260,7 +262,7 @@ def shear_wave(dim, state, orientation, t_wave, block, s=1.0, jitter=0.0, log=No
             k[0] = kk
         kn = float(np.linalg.norm(k))
         e = ash.wave_basis(k, dim)
-        sim.set_field("velocity", sim.field("velocity") + SPEED * np.outer(np.sin(x0 @ k), e))
+        sim.set_field("velocity", sim.field("velocity") + speed * np.outer(np.sin(x0 @ k), e))
         rho = float(sim.field("density").mean())
         t_start = sim.time
         rec = []

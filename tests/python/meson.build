@@ -40,6 +40,7 @@ python_tests = {
   'initial_density': 'test_initial_density.py',  # issue 15: [particles] initial_density, the 1/b warning
   'mpi_front': 'test_mpi_front.py',        # issue 14: comm= without MPI, the serial MPI queries
   'deterministic': 'test_deterministic.py', # issue 14: option deterministic from Python and TOML
+  'sdpd': 'test_sdpd.py',                  # issue 15: SDPD thermal noise (sdpd_kB), its FDT
 }
 slow_python_tests = {
   'drop2d_default': 'test_slow_drop2d.py',

@@ -69,6 +69,8 @@ static const param_row param_table[] = {
     {"shifting_n", OFF(shifting_n), 1, 16, 0, 0, 1, 0, 4, "particle shifting anti-clumping exponent n"},
     {"shifting_surface", OFF(shifting_surface), 0, 1, 0, 0, 0, 0, 0.9, "particle shifting: a free surface where div r < this x dim (no shift along its normal); 0 = no surface treatment"},
     {"h_eta", OFF(h_eta), 0, 10, 1, 0, 0, 1, 1.2, "option smoothing = per_particle: h_a = h_eta (m_a/rho_a)^(1/d), solved with the summation density"},
+    {"sdpd_kB", OFF(sdpd_kB), 0, INF, 0, 1, 0, 0, 0, "SDPD thermal fluctuations (Espanol & Revenga 2003): the Boltzmann constant k_B of the pair noise matched to the Morris viscosity; 0 = off"},
+    {"sdpd_seed", OFF(sdpd_seed), 0, 9007199254740992.0, 0, 0, 1, 0, 0, "SDPD thermal fluctuations: the seed of the counter-based noise"},
 };
 #define NPARAM (sizeof param_table / sizeof param_table[0])
 
@@ -513,6 +515,32 @@ double sim_list_radius(const sph_sim *sim)
     return sim_interaction_radius(sim) * (1.0 + sim->par.skin);
 }
 
+/* The SDPD noise is the fluctuation partner of the Morris pair friction
+ * (docs/method.md §9.6): it needs that friction, and the pair terms of one
+ * h without wall particles (whose pairs it does not treat).  Checked at
+ * sph_init and before every step (sdpd_kB may be set after init). */
+int params_check_sdpd(sph_sim *sim)
+{
+    const sim_params *p = &sim->par;
+    if (p->sdpd_kB > 0 && (sim->opt.viscosity != VISCOSITY_MORRIS || !(p->eta > 0)))
+        return sim_fail(sim, SPH_ERR_OPTION,
+                        "parameter 'sdpd_kB' = %g needs option 'viscosity' = 'morris' and "
+                        "parameter 'eta' > 0 (the noise is matched to the Morris friction), "
+                        "got '%s' and eta = %g; set sdpd_kB = 0 otherwise",
+                        p->sdpd_kB, sim->opt.viscosity == VISCOSITY_STRESS ? "stress" : "morris",
+                        p->eta);
+    if (p->sdpd_kB > 0 && p->kappa > 0 && sim->opt.heat_flux == HEAT_TWO_STEP)
+        return sim_fail(sim, SPH_ERR_OPTION,
+                        "parameter 'sdpd_kB' = %g has a random heat flux for option "
+                        "'heat_flux' = 'single_step' only (kappa = %g); use it, or kappa = 0",
+                        p->sdpd_kB, p->kappa);
+    if (p->sdpd_kB > 0 && sim->walls)
+        return sim_fail(sim, SPH_ERR_OPTION,
+                        "parameter 'sdpd_kB' = %g does not take wall particles "
+                        "(sph_add_wall_particles); set it to 0 with walls", p->sdpd_kB);
+    return SPH_OK;
+}
+
 int params_finalise(sph_sim *sim)
 {
     sim_params *p = &sim->par;
@@ -557,6 +585,9 @@ int params_finalise(sph_sim *sim)
     if (sim->opt.viscosity == VISCOSITY_MORRIS && sim->opt.smoothing == SMOOTHING_PER_PARTICLE)
         return sim_fail(sim, SPH_ERR_OPTION,
                         "option 'viscosity' = 'morris' needs option 'smoothing' = 'global'");
+    int rc = params_check_sdpd(sim);
+    if (rc)
+        return rc;
     /* shifting's scale is the one h (docs/method.md §9.4) */
     if (p->shifting > 0 && sim->opt.smoothing == SMOOTHING_PER_PARTICLE)
         return sim_fail(sim, SPH_ERR_OPTION,

@@ -17,5 +17,7 @@ double sim_list_radius(const sph_sim *sim);
 /* Resolve defaults that depend on others (H = 2h) and validate the set as a
  * whole before init. */
 int params_finalise(sph_sim *sim);
+/* parameter sdpd_kB's requirements (sph_init and every step) */
+int params_check_sdpd(sph_sim *sim);
 
 #endif

@@ -69,6 +69,7 @@ typedef struct sim_params {
     double shifting, shifting_r, shifting_n, shifting_surface; /* §9.4  */
     double h_eta;                /* h_a = h_eta (m_a/rho_a)^(1/d) (option
                                     smoothing = per_particle)              */
+    double sdpd_kB, sdpd_seed;   /* SDPD thermal noise: k_B (0 = off), seed */
 } sim_params;
 
 typedef struct sim_options {
@@ -233,6 +234,9 @@ struct sph_sim {
 
     double time, dt;
     long step;
+    /* the step of the rate evaluation in progress that carries the SDPD
+     * noise (set by the integrator around it), 0 in every other one */
+    double noise_dt;
     double min_pair_distance;
     int64_t min_pair_id[2];      /* ids of the closest pair                */
     double max_density;          /* from the EOS, +inf if none             */

@@ -13,6 +13,7 @@
 #include <math.h>
 #include <string.h>
 #include "core/errors.h"
+#include "core/params.h"
 #include "domain/backend.h"
 #include "domain/particles.h"
 #include "domain/state_check.h"
@@ -53,7 +54,11 @@ static int leapfrog_step(sph_sim *sim, double dt)
         if (cont)
             pa->rho[i] = b->rho[i] + dt * b->drho[i];
     }
+    /* these rates advance v by dt in all (half now, half in the next step's
+     * first kick): they carry the SDPD noise of this step */
+    sim->noise_dt = dt;
     int rc = evaluate(sim);
+    sim->noise_dt = 0.0;
     if (rc)
         return rc;
     /* second kick: the average of old and new rates */
@@ -110,7 +115,11 @@ static int midpoint_step(sph_sim *sim, double dt)
         if (cont)
             pa->rho[i] = b->rho[i] + half * b->drho[i];
     }
+    /* the half-step rates advance v by the full step: the SDPD noise is in
+     * them (the end state's rates only predict the next half step) */
+    sim->noise_dt = dt;
     int rc = evaluate(sim);
+    sim->noise_dt = 0.0;
     if (rc)
         return rc;
     advance_from_start(sim, dt);
@@ -124,8 +133,8 @@ static int midpoint_step(sph_sim *sim, double dt)
 int integrate_step(sph_sim *sim)
 {
     double dt = sim->par.dt > 0 ? sim->par.dt : timestep_compute(sim);
-    int rc = SPH_OK;
-    if (sim->par.dt <= 0 && !(dt >= sim->par.dt_min && isfinite(dt)))
+    int rc = params_check_sdpd(sim);
+    if (rc == SPH_OK && sim->par.dt <= 0 && !(dt >= sim->par.dt_min && isfinite(dt)))
         rc = timestep_collapse(sim, dt);
     if (rc == SPH_OK && sim->step % (long)sim->par.resort_every == 0)
         rc = rates_resort(sim);

@@ -14,6 +14,7 @@
 #define SPH_PASS_CTX_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include "core/sim.h"
 
 /* The pair bodies must be inlined into the pair loops (docs/architecture.md,
@@ -94,6 +95,10 @@ typedef struct pass_ctx {
     double shift, shift_R, shift_inv_w0, shift_surface, shift_umax;
     int shift_n;
     int morris;                   /* Morris viscosity (option viscosity)   */
+    /* SDPD thermal noise (physics/terms/sdpd_noise.h): the step dt of an
+     * evaluation that carries it (0: none), k_B, the seed, the step count */
+    double sdpd_dt, sdpd_kB, sdpd_cv; /* and c_v, for the heat noise's drift */
+    uint64_t sdpd_seed, sdpd_step;
     int virial;                   /* sum the pair virial (option stress)   */
     double min_r2;
     size_t min_i, min_j;

@@ -91,6 +91,12 @@ void passes_ctx_init(pass_ctx *c, sph_sim *sim)
     /* Morris viscosity: the stress is -p I and the pair term carries eta */
     c->morris = sim->opt.viscosity == VISCOSITY_MORRIS && sim->par.eta > 0.0;
     c->isotropic = (sim->par.eta == 0.0 && sim->par.zeta == 0.0) || c->morris;
+    /* SDPD noise: only in the evaluation the integrator marks (noise_dt) */
+    c->sdpd_kB = sim->par.sdpd_kB;
+    c->sdpd_dt = c->morris && c->sdpd_kB > 0.0 ? sim->noise_dt : 0.0;
+    c->sdpd_seed = (uint64_t)sim->par.sdpd_seed;
+    c->sdpd_step = (uint64_t)sim->step;
+    c->sdpd_cv = sim->cv;
     c->as_eps = sim->par.artificial_stress;
     c->as_n = sim->par.artificial_stress_n;
     c->as_inv_wdx = sim->as_wdx > 0 ? 1.0 / sim->as_wdx : 0.0;

@@ -42,6 +42,7 @@
 #include "physics/terms/heat_two_step.h"
 #include "physics/terms/morris_viscosity.h"
 #include "physics/terms/pressure.h"
+#include "physics/terms/sdpd_noise.h"
 #include "physics/terms/shifting.h"
 #include "physics/terms/summation_density.h"
 #include "physics/terms/viscous_stress.h"
@@ -75,15 +76,15 @@
 /* force pass, near pairs: momentum flux, then heat */
 #define FLUX_TERMS(X) \
     X(pressure) X(viscous_stress) X(artificial_stress) X(artificial_viscosity) \
-    X(morris_viscosity)
+    X(morris_viscosity) X(sdpd_noise)
 /* the same without the two stress terms, whose grad-h forms the walk of
  * option smoothing = per_particle computes itself (physics/hvar_pairs.c):
  * a new flux term goes in both, or is refused with per-particle h in
- * params_finalise (morris_viscosity is) */
+ * params_finalise (morris_viscosity and sdpd_noise are) */
 #define HVAR_FLUX_TERMS(X) X(artificial_stress) X(artificial_viscosity)
 #define HEAT_TERMS(X) \
     X(heat_single_step) X(artificial_conductivity) X(heat_two_step) X(wall_boundary) \
-    X(work_asymmetric)
+    X(work_asymmetric) X(sdpd_heat)
 /* force pass, near and far pairs */
 #define LONG_TERMS(X) X(cohesion) X(wall_attraction)
 /* force pass, every pair, after the others: terms that read the pair's
