@@ -38,7 +38,7 @@ from ..core.errors import UnstableError
 from ..run.simulation import Simulation
 from . import LAW, MEASURED, Result, Row, judged
 from . import shear_modulus as sm
-from ._surface import g
+from ._surface import g, pm
 
 TITLE = "SDPD thermal fluctuations and the shear modulus of the drops' arrangement"
 ORDER = 52
@@ -144,6 +144,7 @@ def measure(mode, out_dir, log=None):
                           **MORRIS, **{"physics.sdpd_kB": kB})
         blocks.append({"kB": kB, "speed": SPEED[kB], **rest,
                        "G": w["wave"]["G"] if w["wave"] else None,
+                       "G_err": w["wave"]["G_err"] if w["wave"] else None,
                        "omega": w["wave"]["omega"] if w["wave"] else None,
                        "gamma": w["wave"]["gamma"] if w["wave"] else None,
                        "G_stress": w["stress"]["G"], "r2": w["stress"]["r2"],
@@ -172,7 +173,7 @@ def rows_for(r):
     base = r["blocks"][0]
     for b in r["blocks"]:
         tk = f", T_kin/T = {b['tkin_ratio']:.3f}" if b["tkin_ratio"] is not None else ""
-        G = g(b["G"], 4) if b["G"] is not None else "no oscillation"
+        G = pm(b["G"], b["G_err"]) if b["G"] is not None else "no oscillation"
         rows.append(Row("shear2d", f"G (diagonal wave) with SDPD noise k_B = {b['kB']:g} "
                         f"(Morris friction; wave speed {b['speed']:g})",
                         f"measured; k_B = 0: {g(base['G'], 4) if base['G'] else '-'}", G,
@@ -205,14 +206,23 @@ def _text(mode, r):
     lines.append("")
     lines.append(f"Run time ({mode}): {r['seconds']:.0f} s.")
     lines.append("")
-    lines.append("| k_B | wave speed | G (wave) | ω | γ | MSD/dx² at t/2 | at t | growth "
-                 "| T_kin/T | rms drift in the wave |")
+    lines.append("The wave starts with the noise (the block at rest before it, for the MSD, is "
+                 "a separate run), so the first time units of its record are the thermal "
+                 "motion building up; one realisation per k_B, its fit's error as given.  "
+                 "Without an oscillation in the record the wave is overdamped (for eta = 1 "
+                 "that needs G below ~0.03 at this k) or lost in the thermal motion of its "
+                 "mode.")
+    lines.append("")
+    lines.append(f"| k_B | wave speed | G (wave) | ω | γ | MSD/dx² at rest, t/2 | at t "
+                 f"| growth | T_kin/T | MSD/dx² over the wave's record (t = {T_WAVE[mode]:g}) |")
     lines.append("|---|---|---|---|---|---|---|---|---|---|")
     for b in r["blocks"]:
         f = (lambda v, n=4: g(v, n) if v is not None else "-")
-        lines.append(f"| {b['kB']:g} | {b['speed']:g} | {f(b['G'])} | {f(b['omega'])} "
+        Gt = pm(b["G"], b["G_err"]) if b["G"] is not None else "-"
+        lines.append(f"| {b['kB']:g} | {b['speed']:g} | {Gt} | {f(b['omega'])} "
                      f"| {f(b['gamma'])} | {g(b['msd_half'], 3)} | {g(b['msd_end'], 3)} "
-                     f"| {b['growth']:.2f} | {f(b['tkin_ratio'], 3)} | {g(b['drift_rms'], 3)} |")
+                     f"| {b['growth']:.2f} | {f(b['tkin_ratio'], 3)} "
+                     f"| {g((b['drift_rms'] / STATE['spacing']) ** 2, 3)} |")
     return "\n".join(lines)
 
 
