@@ -140,7 +140,8 @@ def measure(mode, out_dir, log=None):
         t1 = time.perf_counter()
         rest = at_rest(kB, T_REST[mode])
         w = sm.shear_wave(2, STATE, "diagonal", T_WAVE[mode], 24, label=f"k_B = {kB:g}",
-                          speed=SPEED[kB], cache=pathlib.Path(out_dir) / "waves", log=log,
+                          speed=SPEED[kB], settle=T_REST[mode],
+                          cache=pathlib.Path(out_dir) / "waves", log=log,
                           **MORRIS, **{"physics.sdpd_kB": kB})
         blocks.append({"kB": kB, "speed": SPEED[kB], **rest,
                        "G": w["wave"]["G"] if w["wave"] else None,
@@ -206,9 +207,9 @@ def _text(mode, r):
     lines.append("")
     lines.append(f"Run time ({mode}): {r['seconds']:.0f} s.")
     lines.append("")
-    lines.append("The wave starts with the noise (the block at rest before it, for the MSD, is "
-                 "a separate run), so the first time units of its record are the thermal "
-                 "motion building up; one realisation per k_B, its fit's error as given.  "
+    lines.append(f"The wave starts after the block has run for t = {T_REST[mode]:g} with the "
+                 "noise (the thermal motion at its equilibrium); one realisation per k_B, "
+                 "its fit's error as given.  "
                  "Without an oscillation in the record the wave is overdamped (for eta = 1 "
                  "that needs G below ~0.03 at this k) or lost in the thermal motion of its "
                  "mode.")

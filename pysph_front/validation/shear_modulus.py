@@ -208,13 +208,15 @@ def _cached(cache, key):
 
 
 def shear_wave(dim, state, orientation, t_wave, block, s=1.0, jitter=0.0, log=None,
-               label="", cache=None, relax=None, speed=SPEED, **overrides):
+               label="", cache=None, relax=None, speed=SPEED, settle=0.0, **overrides):
     """G and eta_s of the block at ``state`` from one standing shear wave
     (orientation "axis": k along y, "diagonal": k along (1, 1)); with jitter
     the lattice is jittered and relaxed for T_RELAX first, with the libsph
     parameters ``relax`` (a dict, e.g. shifting on and a higher eta) during
     the relaxation only, set back to the case's before the wave.  speed:
-    the wave's velocity amplitude (SPEED; larger against thermal noise).  With
+    the wave's velocity amplitude (SPEED; larger against thermal noise);
+    settle: a time the block runs as it is before the wave (thermal noise
+    reaching its equilibrium).  With
     ``cache`` (a folder) a run of the same set-up is read back, not
     repeated.  Returns a dict."""
     t0 = time.perf_counter()
@@ -224,6 +226,7 @@ def shear_wave(dim, state, orientation, t_wave, block, s=1.0, jitter=0.0, log=No
                                      "orientation": orientation, "t_wave": t_wave,
                                      "block": block, "s": s, "jitter": jitter,
                                      **({"relax": relax} if relax else {}),
+                                     **({"settle": settle} if settle else {}),
                                      "settings": [speed, DT_SAMPLE, T_RELAX, SEED]
                                      + (["relax_drift"] if jitter else [])})
     except BaseException:
@@ -254,6 +257,8 @@ def shear_wave(dim, state, orientation, t_wave, block, s=1.0, jitter=0.0, log=No
             dr -= L * np.round(dr / L)
             relax_drift = float(np.sqrt(np.mean(np.sum(dr**2, axis=1))))
             sim.set(**before)
+        if settle:
+            sim.run_until(sim.time + settle - 1e-9)
         x0 = sim.field("position").copy()
         kk = 2 * math.pi / L
         k = np.zeros(dim)
