@@ -135,10 +135,11 @@ def measure(mode, out_dir, log=None):
     t0 = time.perf_counter()
     check = noise_check()
     limits = [(kB, *limit(kB, T_REST[mode])) for kB in K_B_LIMIT] if mode == "full" else []
-    blocks = []
+    blocks, in_blocks = [], 0.0
     for kB in K_B[mode]:
         t1 = time.perf_counter()
         rest = at_rest(kB, T_REST[mode])
+        t_rest = time.perf_counter() - t1
         w = sm.shear_wave(2, STATE, "diagonal", T_WAVE[mode], 24, label=f"k_B = {kB:g}",
                           speed=SPEED[kB], settle=T_REST[mode],
                           cache=pathlib.Path(out_dir) / "waves", log=log,
@@ -149,13 +150,18 @@ def measure(mode, out_dir, log=None):
                        "omega": w["wave"]["omega"] if w["wave"] else None,
                        "gamma": w["wave"]["gamma"] if w["wave"] else None,
                        "G_stress": w["stress"]["G"], "r2": w["stress"]["r2"],
-                       "drift_rms": w["drift_rms"], "seconds": time.perf_counter() - t1})
+                       "drift_rms": w["drift_rms"],
+                       # a wave read back from the cache keeps the time it took
+                       "seconds": t_rest + w["seconds"]})
+        in_blocks += time.perf_counter() - t1
         if log:
             b = blocks[-1]
             log(f"sdpd k_B = {kB:g}: G (wave) = {b['G']}, MSD {b['msd_end']:.4g} dx^2 "
                 f"(x{b['growth']:.2f} from t/2), T_kin/T {b['tkin_ratio']}")
-    return {"check": check, "blocks": blocks, "limits": limits,
-            "seconds": time.perf_counter() - t0}
+    here = time.perf_counter() - t0
+    # the time without the cache: the waves read back count with their own
+    return {"check": check, "blocks": blocks, "limits": limits, "seconds": here,
+            "runs": here - in_blocks + sum(b["seconds"] for b in blocks)}
 
 
 def rows_for(r):
@@ -191,7 +197,10 @@ def rows_for(r):
                         f"(k_B up to {max(b['kB'] for b in soft):g})",
                         f"G < {G_TARGET:g} (Rayleigh within 3% at R = 40)",
                         g(best["G"], 4) if best["G"] is not None else "no oscillation",
-                        f"at k_B = {best['kB']:g}",
+                        f"at k_B = {best['kB']:g}" + "".join(
+                            f"; k_B = {b['kB']:g}: no oscillation (overdamped or lost in the "
+                            "noise: not a measured G)" for b in soft if b["G"] is None)
+                        + "; larger k_B stop (T < 0); no drop was run with the noise",
                         judged(best["G"] is not None and best["G"] < G_TARGET), LAW))
     return rows
 
@@ -205,7 +214,8 @@ def _text(mode, r):
                  "temperature differences that makes into heat the noise does not give back "
                  "(docs/method.md §9.6).")
     lines.append("")
-    lines.append(f"Run time ({mode}): {r['seconds']:.0f} s.")
+    lines.append(f"Run time ({mode}): {r['runs'] / 60:.1f} min of runs ({r['seconds']:.0f} s "
+                 "in this report, the rest read back from the runs' cache).")
     lines.append("")
     lines.append(f"The wave starts after the block has run for t = {T_REST[mode]:g} with the "
                  "noise (the thermal motion at its equilibrium); one realisation per k_B, "
@@ -233,4 +243,5 @@ def validate(mode, out_dir):
     out_dir.mkdir(parents=True, exist_ok=True)
     r = measure(mode, out_dir)
     (out_dir / f"sdpd_{mode}.json").write_text(json.dumps(r, indent=1, default=float))
-    return Result(rows=rows_for(r), text=_text(mode, r), seconds=time.perf_counter() - t0)
+    return Result(rows=rows_for(r), text=_text(mode, r),
+                  seconds=max(time.perf_counter() - t0, r["runs"]))
