@@ -206,11 +206,18 @@ if have_mpi
          env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
          is_parallel: false)
     # wall particles split over the processes as the fluid's: the 2D drop on
-    # a wall (radius 4 on a wall of half-width 10: 259 particles) and the
-    # dam break (a 10 x 20 column in its box: 953 particles)
+    # a wall (radius 4 on a wall of half-width 10: 259 particles; also with
+    # option deterministic, bit for bit) and the dam break (a 10 x 20
+    # column in its box: 953 particles)
     test('mpi_cli_drop_on_wall2d_2', python,
          args: ['-P', files('mpi/test_mpi_cli.py'), mpirun, '2', 'drop_on_wall2d', '--set',
                 'particles.radius=4', '--set', 'walls.extent=[10.0]', '--set',
+                'output.plots=true'],
+         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
+         is_parallel: false)
+    test('mpi_cli_deterministic_drop_on_wall2d_3', python,
+         args: ['-P', files('mpi/test_mpi_cli.py'), mpirun, '3', '--bits', 'drop_on_wall2d',
+                '--set', 'particles.radius=4', '--set', 'walls.extent=[10.0]', '--set',
                 'output.plots=true'],
          env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
          is_parallel: false)

@@ -9,19 +9,20 @@
  *                0.1s, cancellations, subnormals) correctly rounded
  *   threads      a viscous, conducting 2D block with the thermostat: on,
  *                1 and 3 threads give every field and diagnostic bit for
- *                bit (off: the thread count changes the last bits)
+ *                bit (off: the thread count changes the last bits); the
+ *                same on a floor of wall particles (no-slip, a_w)
  *   order        on: re-sorted every step or every 1000 steps, and pairs
  *                from the cells (skin 0) or the Verlet lists: bit for bit
  *   3D periodic  on: 1 and 2 threads bit for bit
- *   agreement    on against off, three sets of terms (every pair term but
- *                the walls' and per-particle h's): every field within
+ *   agreement    on against off, four sets of terms (every pair term but
+ *                per-particle h's, the walls' included): every field within
  *                1e-12 of its scale after 20 steps (the same sums in
  *                another order: a term whose two sides were not mirror
  *                images would differ at first order)
  *   momentum     on: the total momentum is conserved as off conserves it,
  *                and one pair's two accelerations are exact negatives
- *   refusals     on with smoothing = per_particle, and with wall particles:
- *                SPH_ERR_OPTION at sph_init, naming both
+ *   refusals     on with smoothing = per_particle: SPH_ERR_OPTION at
+ *                sph_init, naming both
  *   off          the default; sph_get_option says off
  *   halo_overlap in one process every halo is a periodic image, filled
  *                when its copy begins: on gives off's bits (its pair
@@ -137,7 +138,7 @@ typedef struct run_opts {
     int dim, side, threads, periodic;
     const char *deterministic;
     double resort_every, skin;
-    int terms; /* 0: the defaults; 1, 2: the other term sets */
+    int terms; /* 0: the defaults; 1, 2: the other term sets; 3: walls (2D) */
     const char *halo_overlap; /* NULL: the default */
 } run_opts;
 
@@ -168,7 +169,23 @@ static void set_terms(sph_sim *sim, int terms)
         CHECK_OK(sph_set_param(sim, "zeta", 0.0));
         CHECK_OK(sph_set_param(sim, "ac_alpha", 1.0));
         CHECK_OK(sph_set_param(sim, "shifting", 0.05));
+    } else if (terms == 3) { /* the block on a floor: no-slip, attracting */
+        CHECK_OK(sph_set_param(sim, "wall_a", 1.0));
+        CHECK_OK(sph_set_param(sim, "av_alpha", 0.5));
     }
+}
+
+/* terms 3: a floor of 3 rows of wall particles under the 2D block of side
+ * particles, 3 columns wider on each side; returns their count. */
+static size_t floor_walls(int side, double *pos)
+{
+    size_t nw = 0;
+    for (int j = 1; j <= 3; j++)
+        for (int i = -3; i < side + 3; i++, nw++) {
+            pos[2 * nw] = 0.9 * i;
+            pos[2 * nw + 1] = -0.9 * j;
+        }
+    return nw;
 }
 
 static void run(const run_opts *o, int steps, state *st)
@@ -214,16 +231,23 @@ static void run(const run_opts *o, int steps, state *st)
         }
     }
     CHECK_OK(sph_add_particles(sim, n, pos, vel, m, T));
+    size_t nw = 0;
+    if (o->terms == 3) {
+        double *wp = malloc(2 * 3 * ((size_t)side + 6) * sizeof *wp);
+        nw = floor_walls(side, wp);
+        CHECK_OK(sph_add_wall_particles(sim, nw, wp, NULL, m, T));
+        free(wp);
+    }
     CHECK_OK(sph_init(sim));
     memset(st, 0, sizeof *st);
-    st->n = n;
+    st->n = n + nw;
     for (size_t i = 0; i < n; i++)
         for (int d = 0; d < dim; d++)
             st->p0[d] += m[i] * vel[i * (size_t)dim + (size_t)d];
     CHECK_OK(sph_step(sim, steps));
     for (size_t f = 0; f < sph_field_count() && f < 64; f++) {
         const sph_field_info *fi = sph_field_at(f);
-        size_t len = n * (size_t)(fi->components ? fi->components : dim);
+        size_t len = st->n * (size_t)(fi->components ? fi->components : dim);
         double *v = malloc(len * sizeof *v);
         if (sph_get_field(sim, fi->name, v, len) == SPH_OK) {
             st->f[f] = v;
@@ -312,6 +336,7 @@ static void test_threads_and_order(void)
 {
     const run_opts base2 = {2, 40, 1, 0, "on", 0, 0.1, 0, NULL},
                    base3 = {3, 10, 1, 1, "on", 0, 0.1, 0, NULL};
+    const run_opts basew = {2, 40, 1, 0, "on", 0, 0.1, 3, NULL};
     struct {
         const char *what;
         const run_opts *base;
@@ -319,11 +344,15 @@ static void test_threads_and_order(void)
     } v[] = {{"2D, 1 and 3 threads", &base2, base2},
              {"2D, re-sorted every step", &base2, base2},
              {"2D, skin 0 against Verlet lists", &base2, base2},
-             {"3D periodic, 1 and 2 threads", &base3, base3}};
+             {"3D periodic, 1 and 2 threads", &base3, base3},
+             {"2D on wall particles, 1 and 3 threads", &basew, basew},
+             {"2D on wall particles, re-sorted every step", &basew, basew}};
     v[0].o.threads = 3;
     v[1].o.resort_every = 1;
     v[2].o.skin = 0.0;
     v[3].o.threads = 2;
+    v[4].o.threads = 3;
+    v[5].o.resort_every = 1;
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
         size_t d = runs_differ(v[k].base, &v[k].o, 1);
         CHECK_MSG(d == 0, "on: %s: %zu values differ", v[k].what, d);
@@ -336,7 +365,7 @@ static void test_threads_and_order(void)
 
 static void test_agreement(void)
 {
-    for (int terms = 0; terms < 3; terms++) {
+    for (int terms = 0; terms < 4; terms++) {
         state on, off;
         run_opts o = {2, 30, 1, terms == 2, "on", 0, 0.1, terms, NULL};
         run(&o, 20, &on);
@@ -347,7 +376,12 @@ static void test_agreement(void)
         CHECK_MSG(w <= 1e-12, "terms %d: on and off differ by %g (field %s)", terms, w, which);
         printf("terms %d: on against off, worst field %.2e (%s)\n", terms, w, which);
         /* momentum: the pair sums cancel as off's do (the thermostat
-         * and the integration are per particle) */
+         * and the integration are per particle; with walls the fluid's
+         * momentum is not conserved, their reaction is) */
+        if (terms == 3) {
+            state_free(&on), state_free(&off);
+            continue;
+        }
         double pon = 0.0, poff = 0.0, scale = 0.0;
         for (int dd = 0; dd < 2; dd++) {
             pon = fmax(pon, fabs(on.diag.momentum[dd] - on.p0[dd]));
@@ -403,17 +437,6 @@ static void test_refusals(void)
     CHECK(sph_init(sim) == SPH_ERR_OPTION);
     CHECK(strstr(sph_last_error(sim), "'deterministic'") != NULL &&
           strstr(sph_last_error(sim), "'smoothing'") != NULL);
-    sph_sim_destroy(&sim);
-
-    double wall[4] = {0, -1, 1, -1};
-    CHECK_OK(sph_sim_create(2, &sim));
-    CHECK_OK(sph_set_param(sim, "h", 1.0));
-    CHECK_OK(sph_set_option(sim, "deterministic", "on"));
-    CHECK_OK(sph_add_particles(sim, 4, pos, NULL, m, T));
-    CHECK_OK(sph_add_wall_particles(sim, 2, wall, NULL, m, T));
-    CHECK(sph_init(sim) == SPH_ERR_OPTION);
-    CHECK(strstr(sph_last_error(sim), "'deterministic'") != NULL &&
-          strstr(sph_last_error(sim), "wall") != NULL);
     sph_sim_destroy(&sim);
 
     /* fixed once sph_init has run (its checks are made there) */

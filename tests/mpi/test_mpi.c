@@ -14,8 +14,8 @@
  *                     field of every particle and every diagnostic
  *                     bit for bit the serial run's (after init, 1 and 20
  *                     steps, with a re-sort and a repartition every 4);
- *                     the NAME_hvar cases and the wall cases refused
- *                     (SPH_ERR_OPTION on every process)
+ *                     the NAME_hvar cases refused (SPH_ERR_OPTION on every
+ *                     process)
  *   test_mpi overlap  the match cases with option halo_overlap on in the
  *                     MPI run (the copies before the gradient and force
  *                     passes overlapped with the pairs among local
@@ -401,6 +401,7 @@ typedef struct snapshot {
     double *values[64];          /* per field, NULL where not available */
     int comps[64];
     sph_diag diag;
+    double wall_force[3];        /* sph_wall_force: the walls' total */
 } snapshot;
 
 static void snap_free(snapshot *s)
@@ -430,6 +431,8 @@ static void take(sph_sim *sim, size_t n, snapshot *s, int gather)
     s->diag.size = sizeof s->diag;
     int rc = sph_diagnostics(sim, &s->diag);
     CHECK_ALL(rc == 0, "sph_diagnostics: %s", sph_last_error(sim));
+    rc = sph_wall_force(sim, s->wall_force);
+    CHECK_ALL(rc == 0, "sph_wall_force: %s", sph_last_error(sim));
 }
 
 /* |a - b| <= tol max(|b|): a field's scale is its largest value (a field
@@ -464,6 +467,8 @@ static void compare_bits(const char *what, const snapshot *mpi, const snapshot *
     for (size_t k = 0; k < sizeof da / sizeof da[0]; k++)
         CHECK_ALL(same_bits(&da[k], &db[k], 1), "%s: diagnostic %zu: %.17g vs %.17g", what, k,
                   da[k], db[k]);
+    CHECK_ALL(same_bits(mpi->wall_force, ser->wall_force, 3), "%s: sph_wall_force differs",
+              what);
     if (rank == 0)
         printf("  %-22s every field and diagnostic bit for bit\n", what);
 }
@@ -519,6 +524,17 @@ static void compare(const char *what, const snapshot *mpi, const snapshot *ser, 
               "%s: mean neighbours %g vs %g", what, a->mean_neighbours, b->mean_neighbours);
     CHECK_ALL(fabs(a->min_pair_distance - b->min_pair_distance) <= tol * b->min_pair_distance,
               "%s: closest pair %g vs %g", what, a->min_pair_distance, b->min_pair_distance);
+    /* the walls' total force: a sum of the field wall_force, at its scale */
+    double fscale = 1e-8;
+    const sph_field_info *wf = sph_field_find("wall_force");
+    for (size_t f = 0; f < sph_field_count(); f++)
+        if (sph_field_at(f) == wf && ser->values[f])
+            for (size_t k = 0; k < n * (size_t)ser->comps[f]; k++)
+                fscale = fmax(fscale, fabs(ser->values[f][k]));
+    for (int d = 0; d < 3; d++)
+        CHECK_ALL(fabs(mpi->wall_force[d] - ser->wall_force[d]) <= tol * fscale,
+                  "%s: sph_wall_force %d: %.17g vs %.17g", what, d, mpi->wall_force[d],
+                  ser->wall_force[d]);
     if (rank == 0)
         printf("  %-22s worst field difference %.2e (%s)\n", what, worst, worst_field);
 }
@@ -570,7 +586,7 @@ static void run_match(const char *name, int deterministic, int overlap)
         CHECK_ALL(0, "unknown case %s", name);
         return;
     }
-    if (deterministic && (c.hvar || c.nw)) { /* refused: the same error everywhere */
+    if (deterministic && c.hvar) { /* refused: the same error everywhere */
         sph_sim *sim = NULL;
         CHECK_ALL(sph_sim_create_mpi(MPI_COMM_WORLD, c.dim, &sim) == 0, "create_mpi");
         CHECK_ALL(setup(sim, &c, 1.0) == 0, "setup: %s", sph_last_error(sim));
@@ -581,7 +597,7 @@ static void run_match(const char *name, int deterministic, int overlap)
         MPI_Allreduce(&rc, &hi, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
         CHECK_ALL(lo == SPH_ERR_OPTION && hi == SPH_ERR_OPTION &&
                       strstr(sph_last_error(sim), "'deterministic'") &&
-                      strstr(sph_last_error(sim), c.hvar ? "'smoothing'" : "wall particles"),
+                      strstr(sph_last_error(sim), "'smoothing'"),
                   "%s with deterministic: rc %d..%d: %s", name, lo, hi, sph_last_error(sim));
         if (rank == 0)
             printf("case %s: deterministic refused on every process\n", name);

@@ -23,10 +23,10 @@ a snapshot every 5 steps, run serially (`sph run`) and under `MPIRUN
     the message printed once.
 With CASE (e.g. collision3d shrunk to tiny drops, or drop_on_wall2d and
 dam_break2d shrunk, whose wall particles are split over the processes as
-the fluid's), only the first three checks, on that case.  --bits: option deterministic on, and every number
-of summary.json and history.csv (and of the restarts') equal, not within
-1e-12, and every dataset of every snapshot the same bytes as the serial
-run's.
+the fluid's), only the first three checks, on that case.  --bits: option
+deterministic on, and every number of summary.json and history.csv (and of
+the restarts') equal, not within 1e-12, and every dataset of every
+snapshot the same bytes as the serial run's.
 Exit status 0 when every check passes.
 """
 import csv

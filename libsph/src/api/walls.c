@@ -5,6 +5,7 @@
 #include "core/errors.h"
 #include "core/sim.h"
 #include "domain/backend.h"
+#include "domain/sum_set.h"
 
 SPH_API int sph_add_wall_particles(sph_sim *sim, size_t n, const double *pos,
                                    const double *vel, const double *mass,
@@ -36,15 +37,16 @@ SPH_API int sph_wall_force(const sph_sim *sim, double force[3])
         return sim_fail(s, SPH_ERR_NULL, "sph_wall_force: force is NULL");
     if (!sim->initialised)
         return sim_fail(s, SPH_ERR_STATE, "sph_wall_force: call sph_init first");
-    double f[3] = {0.0, 0.0, 0.0};
+    /* exact with option deterministic (domain/sum_set.h): the same bits on
+     * any process count */
+    sum_set sum;
+    sum_set_init(&sum, sim, 3);
     if (sim->walls)
         for (size_t i = 0; i < sim->n_owned; i++)
             if (sim->pa.wall[i] != 0.0)
                 for (int d = 0; d < sim->dim; d++)
-                    f[d] += sim->pa.wall_f[d][i];
-    sim->backend->reduce(s, f, 3, REDUCE_SUM);
-    for (int d = 0; d < 3; d++)
-        force[d] = f[d];
+                    sum_set_add(&sum, d, sim->pa.wall_f[d][i]);
+    sum_set_reduce(sim, &sum, force);
     sim_clear_error(s);
     return SPH_OK;
 }

@@ -297,7 +297,7 @@ static const option_row option_table[] = {
      "summation order: off (each thread sums its pairs in cell order, reduced in thread "
      "order) or on (every particle sums its own pair terms in its partners' id order, and "
      "global sums are exact: bit-identical results for any thread count, MPI process count "
-     "and particle order, at about twice the pair cost; smoothing = global, no walls)"},
+     "and particle order, at about twice the pair cost; smoothing = global)"},
     {"halo_overlap", OOFF(halo_overlap), halo_overlap_choices, 0, 1,
      "halo exchanges with MPI: off (each copy into the halos completes before the pass that "
      "reads it) or on (the copies before the gradient and force passes are non-blocking, "
@@ -608,18 +608,14 @@ int params_finalise(sph_sim *sim)
                         "option 'smoothing' = 'per_particle' does not take wall particles "
                         "(the wall boundary extrapolates with one h); use 'global'");
     /* the ordered engine (physics/passes_ordered.c) drives the three pair
-     * passes of one h; per-particle h has its own walk (physics/hvar*.c)
-     * and the wall terms write the wall particle's sums from the fluid
-     * side (its mirror), which a gather from the wall side does not do */
+     * passes of one h; per-particle h has its own walk (physics/hvar*.c).
+     * Wall particles need nothing of their own there: each wall term adds
+     * a wall particle's sums from the wall's side of a pair too (the side
+     * the ordered rows evaluate), and gives each side its own share */
     if (sim->opt.deterministic && sim->opt.smoothing == SMOOTHING_PER_PARTICLE)
         return sim_fail(sim, SPH_ERR_OPTION,
                         "option 'deterministic' = 'on' needs option 'smoothing' = 'global' "
                         "(the per-particle h walk sums in cell order), got 'per_particle'");
-    if (sim->opt.deterministic && sim->walls)
-        return sim_fail(sim, SPH_ERR_OPTION,
-                        "option 'deterministic' = 'on' does not take wall particles "
-                        "(sph_add_wall_particles): the wall sums are scattered from the fluid "
-                        "side; set option 'deterministic' = 'off'");
     double support = sim_interaction_radius(sim);
     for (int d = 0; d < sim->dim; d++) {
         if (!(sim->opt.periodic & (1u << d)))
