@@ -84,7 +84,8 @@ DAMPING_TOL = 0.30
 #: the frequency the elastic-capillary model predicts with the block's G)
 DISCS = {"quick": {2: (), 3: ()}, "full": {2: (15.0, 30.0, 40.0), 3: ()}}
 #: (measured: settled by t = 150 at R = 15 and 30, core pressures within
-#: 2.1%; the R = 40 disc's still spread by 8.8% there)
+#: 2.1%; the R = 40 disc's still spread by 8.8% at t = 170, by 1.3% at 200
+#: and 0.6% at 225: docs/cases.md 5.8)
 DISC_T_RELAX = {2: 150.0, 3: 50.0}
 DISC_WINDOW = 20.0
 DISC_PERIODS = 2.0
