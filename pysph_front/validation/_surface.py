@@ -107,7 +107,9 @@ def formed_drop(case, n, t_form, cache=None, **overrides):
 #: parameters that only exist for an option which is off at these values: left
 #: out of the cache keys then, so that the runs cached before the option came
 #: (the same physics) still match
-OFF_KEYS = {"sdpd_seed": ("sdpd_kB", 0.0), "sdpd_kB": ("sdpd_kB", 0.0)}
+OFF_KEYS = {"sdpd_seed": ("sdpd_kB", 0.0), "sdpd_kB": ("sdpd_kB", 0.0),
+            # off, the serial run's bits (on: another order of an MPI run's sums)
+            "halo_overlap": ("halo_overlap", "off")}
 
 
 def setup_params(sim):
