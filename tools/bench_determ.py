@@ -26,7 +26,7 @@ import time
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))    # (run with python -P: the worker too)
-from bench_mpi import launch, worker_block     # noqa: E402
+from bench_mpi import block_simulation, launch, worker_block     # noqa: E402
 DEFAULT_SIZES = [("drop2d", 400), ("drop3d", 1000), ("drop2d", 10000), ("drop3d", 10000)]
 
 
@@ -41,9 +41,7 @@ def _worker(case, n_target, steps, repeats):
     times = {"off": [], "on": []}
     for _ in range(repeats):
         for mode in ("off", "on"):
-            sim = sph.Simulation(dim, kernel="hyperbolic", eos="vdw", comm=comm, threads=1,
-                                 thermostat="scaling", deterministic=mode, **params)
-            sim.add_particles(mine, mass=1.0, temperature=params["thermostat_T"])
+            sim = block_simulation(sph, comm, dim, mine, params, deterministic=mode)
             sim.init()
             sim.step(2)
             if comm is not None:

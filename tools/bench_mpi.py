@@ -74,12 +74,19 @@ def worker_block(case, n_target):
     return sph, comm, dim, n, rank, size, pos[lo:hi], params
 
 
+def block_simulation(sph, comm, dim, mine, params, threads=1, **options):
+    """(In a worker.)  The simulation of worker_block's share with bench's
+    physics and the given libsph options, particles added, not initialised."""
+    sim = sph.Simulation(dim, kernel="hyperbolic", eos="vdw", comm=comm, threads=threads,
+                         thermostat="scaling", **options, **params)
+    sim.add_particles(mine, mass=1.0, temperature=params["thermostat_T"])
+    return sim
+
+
 def _worker(case, n_target, threads, steps):
     """(Under mpirun, or alone.)  One timed run: a JSON line on process 0."""
     sph, comm, dim, n, rank, size, mine, params = worker_block(case, n_target)
-    sim = sph.Simulation(dim, kernel="hyperbolic", eos="vdw", comm=comm, threads=threads,
-                         thermostat="scaling", **params)
-    sim.add_particles(mine, mass=1.0, temperature=params["thermostat_T"])
+    sim = block_simulation(sph, comm, dim, mine, params, threads)
     t = time.perf_counter()
     sim.init()
     init_s = time.perf_counter() - t
@@ -138,19 +145,8 @@ def _ceiling(case, n, copies, steps, build, log):
     """`copies` independent 1 process x 1 thread runs of the same block,
     started together: (the copies' rows, or None when one failed)."""
     with concurrent.futures.ThreadPoolExecutor(copies) as pool:
-        results = list(pool.map(
-            lambda _: launch("bench_mpi.py", [case, n, 1, steps], 1, 1, build, "BENCH_MPI"),
-            range(copies)))
-    rows = []
-    for row, load, proc in results:
-        if row is None:
-            log(f"  {case} {copies} copies at once: failed (exit {proc.returncode}): "
-                f"{proc.stderr[-1500:]}")
-            return None
-        row["load"] = load
-        row["s_per_step"] = statistics.median(s["wall_s"] for s in row["steps"])
-        rows.append(row)
-    return rows
+        rows = list(pool.map(lambda _: _run(case, n, 1, 1, steps, build, log), range(copies)))
+    return None if None in rows else rows
 
 
 def _run(case, n, processes, threads, steps, build, log):

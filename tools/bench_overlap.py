@@ -40,9 +40,7 @@ def _worker(case, n_target, steps):
     sph, comm, dim, n, rank, size, mine, params = bench_mpi.worker_block(case, n_target)
     sims = {}
     for mode in ("off", "on"):
-        sim = sph.Simulation(dim, kernel="hyperbolic", eos="vdw", comm=comm, threads=1,
-                             thermostat="scaling", halo_overlap=mode, **params)
-        sim.add_particles(mine, mass=1.0, temperature=params["thermostat_T"])
+        sim = bench_mpi.block_simulation(sph, comm, dim, mine, params, halo_overlap=mode)
         sim.init()
         sim.step(1)
         sims[mode] = sim
