@@ -58,10 +58,12 @@ EPS = 0.05
 #: what the amplitude and the run length are sized with (docs/cases.md's small-
 #: drop excess): omega ~ EXPECTED_RATIO x Rayleigh
 EXPECTED_RATIO = 1.25
-#: block sizes (a subset of laplace.BLOCKS: the formed drops are shared),
-#: periods recorded, samples per period
+#: block sizes (the formed drops are shared with laplace.BLOCKS where both
+#: have them), periods recorded, samples per period; 3D up to issue 15's
+#: R ~ 15 (n = 30: 27 000 particles; a formed cube carries no n = 2 shape
+#: by its symmetry, so the kick alone sets the mode)
 BLOCKS = {"quick": {2: (20, 24, 28), 3: (8,)},
-          "full": {2: (20, 30, 40, 50), 3: (10, 12)}}
+          "full": {2: (20, 30, 40, 50), 3: (10, 12, 14, 16, 20, 30)}}
 PERIODS = {"quick": {2: 2.0, 3: 2.0}, "full": {2: 3.0, 3: 2.0}}
 SAMPLES_PER_PERIOD = 60
 #: docs/cases.md's ratios omega / omega_Rayleigh (sigma = 1.96) at R = 8.2, 12.3
@@ -85,14 +87,21 @@ DAMPING_TOL = 0.30
 DISCS = {"quick": {2: (), 3: ()}, "full": {2: (15.0, 30.0, 40.0), 3: ()}}
 #: (measured: settled by t = 150 at R = 15 and 30, core pressures within
 #: 2.1%; the R = 40 disc's still spread by 8.8% at t = 170, by 1.3% at 200
-#: and 0.6% at 225: docs/cases.md 5.8)
-DISC_T_RELAX = {2: 150.0, 3: 50.0}
+#: and 0.6% at 225: docs/cases.md 5.8), per dim and disc radius (the rest
+#: DISC_T_RELAX_DEFAULT); stages continue the cached shorter relaxation
+DISC_T_RELAX_DEFAULT = {2: 150.0, 3: 50.0}
+DISC_T_RELAX = {2: {40.0: (150.0, 225.0)}, 3: {}}
 DISC_WINDOW = 20.0
 DISC_PERIODS = 2.0
 #: issue 15's targets: omega / omega_R extrapolated to 1/R -> 0 within 3% of
 #: 1, the damping of the large drops within 10% of the viscous rate
 TARGET_RATIO = 0.03
 TARGET_DAMPING = 0.10
+
+
+def disc_t_relax(dim, radius):
+    """The relaxation of the lattice disc of ``radius``: a time or stages."""
+    return DISC_T_RELAX[dim].get(float(radius), DISC_T_RELAX_DEFAULT[dim])
 
 
 def viscous_rate(dim, nu, R):
@@ -161,7 +170,8 @@ def measure_disc(dim, radius, mode, sigma, sigma_err, modulus, cache, log=None):
     from . import shear_modulus as shm
     t0 = time.perf_counter()
     sim, st, settle, name = _lattice_drops.settled_disc(
-        CASES[dim], dim, radius, modulus["state"], DISC_T_RELAX[dim], DISC_WINDOW, cache)
+        CASES[dim], dim, radius, modulus["state"], disc_t_relax(dim, radius), DISC_WINDOW,
+        cache)
     try:
         (pre,) = shm.predictions(dim, modulus["G"], modulus["G_err"], sigma, sigma_err,
                                  [(st["R"], st["rho"], 0.0, 0.0)])
@@ -423,7 +433,8 @@ def _discs_paragraph(dim, r):
             f"{m['state_drop']}), mass {g(st['mass'])}, the density field preset to the "
             f"interior's {st['rho_field']:.3f}, T = {st['T']:g}, the lattice axes along the "
             "mode's, cut to a disc, relaxed with the case's thermostat to t = "
-            f"{DISC_T_RELAX[dim]:g} and held at rest for {DISC_WINDOW:g} more, over which its "
+            + ", ".join(f"{d['settle']['t_relax']:g} (R = {d['R']:.0f})" for d in discs)
+            + f" and held at rest for {DISC_WINDOW:g} more, over which its "
             "settledness is measured (bulk pressure within "
             + ", ".join(f"{x:g}" for x in _lattice_drops.CORE_RADII)
             + " R; the radius drift), then kicked and recorded for "

@@ -54,6 +54,36 @@ def test_disc_start_is_the_lattice_at_the_state():
         assert sim.get("eta") == 1.0 and sim.get("thermostat_T") == pytest.approx(0.2)
 
 
+def test_relaxation_in_stages_continues_the_cached_shorter_one(tmp_path):
+    """A disc relaxed to (1, 2) is the disc relaxed to 1, continued: the
+    first stage is the cache entry a relaxation to 1 alone makes (read back,
+    not run again), the second its own entry; the state at t = 2 is the
+    uninterrupted run's to round-off (a snapshot restart); stages that do
+    not increase are refused, naming them."""
+    state = {"spacing": 0.7446, "rho_field": 1.899, "T": 0.2, "mass": 1.0, "lattice": "square"}
+    sim1, path1 = _lattice_drops.relaxed_disc("oscillation2d", 2, 3.0, state, 1.0, tmp_path)
+    sim1.close()
+    stamp = path1.stat().st_mtime_ns
+    sim2, path2 = _lattice_drops.relaxed_disc("oscillation2d", 2, 3.0, state, (1.0, 2.0), tmp_path)
+    with sim2:
+        assert path1.stat().st_mtime_ns == stamp and path2 != path1 and path2.is_file()
+        assert "disc3_to2" in path2.name and sim2.time == pytest.approx(2.0, abs=0.02)
+        staged = {f: sim2.field(f) for f in ("position", "velocity", "temperature")}
+    with _lattice_drops.disc_start("oscillation2d", 2, 3.0, state) as direct:
+        direct.init()
+        direct.run_until(2.0 - 1e-9)
+        for f, a in staged.items():
+            b = direct.field(f)
+            assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b)), f
+    with pytest.raises(ValueError, match=r"t_relax stages must increase.*\[2.0, 1.0\]"):
+        _lattice_drops.relaxed_disc("oscillation2d", 2, 3.0, state, (2.0, 1.0), tmp_path)
+
+
+def test_disc_relaxation_per_radius():
+    assert oscillation.disc_t_relax(2, 40.0) == (150.0, 225.0)
+    assert oscillation.disc_t_relax(2, 15.0) == 150.0 == oscillation.disc_t_relax(2, 30)
+
+
 def _disc(settled=True, ok=False, gamma_ratio=0.6):
     return {"start": "disc", "disc_radius": 30.0, "R": 29.9, "N": 5100, "n": None,
             "gamma_visc": 0.001, "ratio": 2.7, "ratio_err": 0.05, "ratio_err_fit": 0.05,
