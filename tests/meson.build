@@ -198,6 +198,12 @@ if have_mpi
          args: ['-P', files('mpi/test_mpi_bench_overlap.py'), meson.project_build_root()],
          env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
          is_parallel: false)
+    # tools/bench_mpi_work.py (instructions under callgrind, serial against 2
+    # processes) on a 10^3 block
+    test('mpi_bench_work', python,
+         args: ['-P', files('mpi/test_mpi_bench_work.py'), meson.project_build_root()],
+         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 900,
+         is_parallel: false)
     # the case collision3d (two 3D drops of 1e5 particles each, for MPI),
     # its drops shrunk to radius 3 (406 particles): 2 processes as serial
     test('mpi_cli_collision3d_2', python,

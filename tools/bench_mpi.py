@@ -119,17 +119,19 @@ def _worker(case, n_target, threads, steps):
     sim.close()
 
 
-def launch(script, args, processes, threads, build, tag):
+def launch(script, args, processes, threads, build, tag, wrapper=()):
     """Run tools/SCRIPT --worker ARGS on `processes` MPI processes (alone
-    for 1) with `threads` OpenMP threads: (the JSON its line `TAG ...`
-    holds, or None; the load average before and after; the completed
-    process)."""
+    for 1) with `threads` OpenMP threads, each process's Python started
+    through the command `wrapper` (e.g. valgrind ...) when given: (the JSON
+    its line `TAG ...` holds, or None; the load average before and after;
+    the completed process)."""
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMP_NUM_THREADS=str(threads))
     if build:
         env["PYTHONPATH"] = str(pathlib.Path(build).resolve()) + (
             ":" + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-    cmd = [sys.executable, "-P", str(HERE / script), "--worker"] + [str(a) for a in args]
+    cmd = list(wrapper) + [sys.executable, "-P", str(HERE / script), "--worker"] + [
+        str(a) for a in args]
     if processes > 1:
         cmd = ["mpirun", "--oversubscribe", "-np", str(processes)] + cmd
     load0 = os.getloadavg()[0]

@@ -11,8 +11,11 @@ DEBIAN_PACKAGES=(build-essential pkg-config libgsl-dev libhdf5-dev
 # extras): dask[distributed] for `sph sweep --scheduler` (test_sweep's
 # LocalCluster test skips, saying so, without it)
 PYTHON_OPTIONAL=("dask[distributed]")
-# OpenMPI 4.1, Zoltan (the partitioner), parallel HDF5: meson -Dmpi=enabled.
-MPI_DEBIAN_PACKAGES=(libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libhdf5-openmpi-dev)
+# OpenMPI 4.1, Zoltan (the partitioner), parallel HDF5: meson -Dmpi=enabled;
+# valgrind for tools/bench_mpi_work.py (the decomposition's instructions
+# under callgrind, and the mpi suite's test of it)
+MPI_DEBIAN_PACKAGES=(libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libhdf5-openmpi-dev
+                     valgrind)
 HDF5_SERIAL_PC=/usr/lib/x86_64-linux-gnu/pkgconfig/hdf5-serial.pc
 
 sph_mpi_wanted() { [ "${SPH_MPI:-0}" = 1 ]; }

@@ -88,46 +88,46 @@ static double period(const sph_sim *sim, int d)
 }
 
 /* The candidate sends of owned particle i: its shifts, each to every
- * process whose box it reaches. */
-static int refs_of(const sph_sim *sim, const mpi_part *p, size_t i, double w, ref_list *own,
-                   ref_list *out)
+ * process whose box it reaches.  Only the shifts its position allows are
+ * visited (one, the unshifted, for a particle away from every periodic
+ * face), in increasing code order, so the refs come in the order of a
+ * scan of all 3^dim codes. */
+static int refs_of(const sph_sim *sim, const mpi_part *p, size_t i, double w,
+                   const double *per, ref_list *own, ref_list *out)
 {
     const int dim = sim->dim;
-    int lo_opt[3] = {1, 1, 1}, hi_opt[3] = {1, 1, 1}; /* digit range per axis */
+    int lo[3] = {1, 1, 1}, hi[3] = {1, 1, 1}; /* digit range per axis */
     double x[3] = {0, 0, 0};
     for (int d = 0; d < dim; d++) {
         x[d] = sim->pa.x[d][i];
-        if (period(sim, d) > 0) {
+        if (per[d] > 0) {
             if (x[d] < sim->par.box_min[d] + w)
-                hi_opt[d] = 2;
+                hi[d] = 2;
             if (x[d] >= sim->par.box_max[d] - w)
-                lo_opt[d] = 0;
+                lo[d] = 0;
         }
     }
-    int code_n = 1;
-    for (int d = 0; d < dim; d++)
-        code_n *= 3;
-    for (int code = 0; code < code_n; code++) {
-        double y[3];
-        int c = code, zero = 1, ok = 1;
-        for (int d = 0; d < dim; d++, c /= 3) {
-            int digit = c % 3;
-            if (digit < lo_opt[d] || digit > hi_opt[d])
-                ok = 0;
-            zero &= digit == 1;
-            y[d] = x[d] + (digit - 1) * period(sim, d);
-        }
-        if (!ok)
-            continue;
-        for (int q = 0; q < p->size; q++) {
-            if (q == p->rank && zero)
-                continue;
-            if (!within(y, p->plan.boxes + 6 * q, dim, w))
-                continue;
-            if (push_ref(q == p->rank ? own : out, q, code, i))
-                return -1;
-        }
-    }
+    /* digits of axis 0 vary fastest: code = sum digit_d 3^d increases */
+    for (int d2 = lo[2]; d2 <= hi[2]; d2++)
+        for (int d1 = lo[1]; d1 <= hi[1]; d1++)
+            for (int d0 = lo[0]; d0 <= hi[0]; d0++) {
+                const int digit[3] = {d0, d1, d2};
+                double y[3] = {0, 0, 0};
+                int code = 0, zero = 1;
+                for (int d = dim - 1; d >= 0; d--) {
+                    code = 3 * code + digit[d];
+                    zero &= digit[d] == 1;
+                    y[d] = x[d] + (digit[d] - 1) * per[d];
+                }
+                for (int q = 0; q < p->size; q++) {
+                    if (q == p->rank && zero)
+                        continue;
+                    if (!within(y, p->plan.boxes + 6 * q, dim, w))
+                        continue;
+                    if (push_ref(q == p->rank ? own : out, q, code, i))
+                        return -1;
+                }
+            }
     return 0;
 }
 
@@ -137,8 +137,11 @@ static int plan_sends(sph_sim *sim, mpi_part *p, double w)
     mpi_halo_plan *pl = &p->plan;
     ref_list own = {0}, out = {0};
     int failed = 0;
+    double per[3] = {0, 0, 0};
+    for (int d = 0; d < sim->dim; d++)
+        per[d] = period(sim, d);
     for (size_t i = 0; i < sim->n_owned && !failed; i++)
-        failed = refs_of(sim, p, i, w, &own, &out) != 0;
+        failed = refs_of(sim, p, i, w, per, &own, &out) != 0;
     memset(pl->send_count, 0, (size_t)p->size * sizeof(int));
     pl->n_send = 0;
     pl->n_images = 0;
