@@ -175,7 +175,9 @@ def measure_disc(dim, radius, mode, sigma, sigma_err, modulus, cache, log=None):
     try:
         (pre,) = shm.predictions(dim, modulus["G"], modulus["G_err"], sigma, sigma_err,
                                  [(st["R"], st["rho"], 0.0, 0.0)])
-        out = kick_and_fit(sim, st, sigma, pre["ratio_pred"], DISC_PERIODS, cache, name)
+        # the relaxation (when it ran now) and the window count with the kick
+        out = kick_and_fit(sim, st, sigma, pre["ratio_pred"], DISC_PERIODS, cache, name,
+                           setup_seconds=time.perf_counter() - t0)
     finally:
         sim.close()
     f = out["fit"]
@@ -197,13 +199,16 @@ def measure_disc(dim, radius, mode, sigma, sigma_err, modulus, cache, log=None):
     return out
 
 
-def kick_and_fit(sim, st, sigma, expected_ratio, periods, cache=None, key=None):
+def kick_and_fit(sim, st, sigma, expected_ratio, periods, cache=None, key=None,
+                 setup_seconds=0.0):
     """Kick a drop at rest (bulk state ``st``) with the n = 2 flow of surface
     speed EPS x expected_ratio x omega_R x R, record ``periods`` expected
     periods (the record kept in ``cache`` under ``key``, the name of the
     drop's start), and fit a damped cosine: dict (JSON-ready) with R, rho,
     T, N, omega_R, the fit (the spread over sub-windows added to its
-    errors), ratio, gamma_visc, the record."""
+    errors), ratio, gamma_visc, the record, and kick_seconds: the wall time
+    the record took (plus ``setup_seconds``, the drop's own preparation
+    when it ran now), kept in the record when it is cached."""
     dim = sim.dim
     R, rho = st["R"], st["rho"]
     w_R = float(asf.rayleigh_omega(MODE, sigma, rho, R, dim))
@@ -212,7 +217,9 @@ def kick_and_fit(sim, st, sigma, expected_ratio, periods, cache=None, key=None):
     amp, n_samples = EPS * w_est * R, int(periods * SAMPLES_PER_PERIOD)
     rec_path, rec = _cached_record(cache, key, amp, t_run, n_samples)
     if rec is None:
+        t0 = time.perf_counter()
         rec = oscillate(sim, st, MODE, amp, t_run, n_samples=n_samples)
+        rec["seconds"] = np.float64(time.perf_counter() - t0 + setup_seconds)
         _store_record(rec_path, rec)
     eta = sim.get("eta")
     fit = asf.fit_damped_cosine(rec["t"], rec["amplitude"])
@@ -237,12 +244,15 @@ def kick_and_fit(sim, st, sigma, expected_ratio, periods, cache=None, key=None):
     fit["gamma_err"] = float(math.hypot(fit["gamma_err"], g_sys))
     fit["period_err"] = float(2 * math.pi * fit["omega_err"] / fit["omega"] ** 2)
     nu = eta / rho
+    # the kick's own wall time, kept in the record (NaN for a record cached
+    # before it was): what a report without the cache spends on it
+    kick_s = float(rec["seconds"]) if "seconds" in rec else math.nan
     return {"N": st["n_drop"], "R": R, "rho": rho, "T": st["T"], "omega_R": w_R,
-            "amplitude_set": amp, "t_run": t_run,
+            "amplitude_set": amp, "t_run": t_run, "kick_seconds": kick_s,
             "fit": {k: v for k, v in fit.items() if k != "cov"},
             "ratio": fit["omega"] / w_R, "ratio_err_fit": fit["omega_err"] / w_R,
             "gamma_visc": viscous_rate(dim, nu, R), "nu": nu,
-            "record": {k: np.asarray(v).tolist() for k, v in rec.items()}}
+            "record": {k: np.asarray(v).tolist() for k, v in rec.items() if k != "seconds"}}
 
 
 def _cached_record(cache, formed, amplitude, t_run, n_samples):
@@ -634,5 +644,17 @@ def validate(mode, out_dir):
     (out_dir / f"oscillation_{mode}.json").write_text(
         json.dumps({str(k): v for k, v in res.items()}, indent=1, default=float))
     rows = [row for dim in sorted(res) for row in rows_for(dim, res[dim])]
-    return Result(rows=rows, figures=_figures(out_dir, res), text=_text(mode, res),
-                  seconds=time.perf_counter() - t0)
+    # the records' own times (one read back from the cache keeps the time it
+    # took: the kick, and a lattice disc's relaxation), so the run time is
+    # that of a report without them (the formed drops are the Laplace
+    # section's)
+    here = time.perf_counter() - t0
+    kicks = [d.get("kick_seconds", math.nan) for r in res.values() for d in r["drops"]]
+    runs = sum(k for k in kicks if math.isfinite(k))
+    untimed = sum(1 for k in kicks if not math.isfinite(k))
+    text = _text(mode, res) + (
+        f"\n\nRun time: {runs / 60:.1f} min of runs (the kicks, and the lattice discs' "
+        f"relaxations; {here:.0f} s in this report, the "
+        "rest read back from the runs' cache" + (f"; {untimed} record(s) cached without their "
+                                                  "time" if untimed else "") + ").")
+    return Result(rows=rows, figures=_figures(out_dir, res), text=text, seconds=max(here, runs))

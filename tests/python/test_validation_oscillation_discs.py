@@ -118,3 +118,23 @@ def test_disc_rows_follow_the_measurements(settled, ok, gamma_ratio):
 
 def test_formed_drops_give_no_disc_rows():
     assert oscillation.disc_rows(2, {"drops": [{"start": "block"}, {"n": 20}]}) == []
+
+
+def test_a_kicked_record_keeps_its_run_time(tmp_path):
+    """The kick's wall time (and the drop's preparation passed in) is stored
+    with the record, and a record read back reports that time, not the
+    read's: the section's run time is that of a report without the cache."""
+    from pysph_front.validation._surface import bulk_state, with_stress
+    state = {"spacing": 0.7446, "rho_field": 1.899, "T": 0.2, "mass": 1.0, "lattice": "square"}
+    outs = []
+    for _ in range(2):
+        sim, _ = _lattice_drops.relaxed_disc("oscillation2d", 2, 3.0, state, 1.0, tmp_path)
+        with sim:
+            st = bulk_state(with_stress(sim))
+            outs.append(oscillation.kick_and_fit(sim, st, 2.0, 1.25, 1.0, tmp_path, "disc3",
+                                                 setup_seconds=100.0))
+    first, again = outs
+    assert 100.0 < first["kick_seconds"] < 100.0 + 600
+    assert again["kick_seconds"] == first["kick_seconds"]
+    assert again["fit"] == first["fit"] and "seconds" not in first["record"]
+    assert len(list(tmp_path.glob("kicked_*.npz"))) == 1
