@@ -15,14 +15,16 @@ as the report's oscillation section takes it (2.105 +- 0.049).  Measured
 |---|---|---|---|---|---|---|---|
 | 14.98 | 1281 | 2.1% | 7e-7 | 1.994 +- 0.009 | 2.082 | 0.453 | 0.60 |
 | 29.90 | 5100 | 2.1% | 3e-5 | 2.682 +- 0.021 | 2.766 | 0.472 | 0.59 |
+| 39.86 | 9057 | 0.8% | 2e-5 | 3.056 +- 0.044 | 3.141 | 0.477 | 0.60 |
 
 (the block's C' = 0.507 from the stress field, 0.537 from the wave).  The
-ratio extrapolated linearly in 1/R through the two discs is 3.37, not 1: the
-elastic term omega_G ~ 1/R outgrows omega_R ~ R^-3/2.  RADII are the discs
-measured so; the full mode's R = 40 disc is not among them (its kick not
-run yet).  With $SPH_SURFACE_CACHE a report's work/_surface_drops the formed
-drops, relaxed discs and kicked records are read back (their names carry
-hashes of the whole set-up); fresh, about 25 minutes on a free core.
+ratio extrapolated linearly in 1/R through the three discs is 3.53 +- 0.16,
+not 1: the elastic term omega_G ~ 1/R outgrows omega_R ~ R^-3/2.  The R = 40
+disc is relaxed in two stages (t = 150, then 225: at 150 its core pressure
+still spread by 8.8%).  With $SPH_SURFACE_CACHE a report's work/_surface_drops
+the formed drops, relaxed discs and kicked records are read back (their
+names carry hashes of the whole set-up); fresh, about 1.5 hours on a free
+core.
 """
 import os
 import pathlib
@@ -35,7 +37,7 @@ from pysph_front.validation import laplace, oscillation
 
 pytestmark = pytest.mark.filterwarnings("ignore::pysph_front.SphWarning")
 
-RADII = (15.0, 30.0)
+RADII = (15.0, 30.0, 40.0)
 
 
 @pytest.fixture(scope="module")
@@ -98,10 +100,10 @@ def test_the_frequency_is_the_elastic_capillary_one(discs, r0):
 MISSED = {
     "rayleigh": "issue 15 not met: the lattice disc is an elastic solid; its n = 2 mode runs at "
                 "sqrt(omega_R^2 + omega_G^2) with the lattice's C' = 0.51 (omega/omega_R = 1.99 "
-                "at R = 15, 2.68 at R = 30; the model 2.08, 2.77), and the elastic term grows "
-                "against capillarity with R",
-    "damping": "issue 15 not met: the discs decay at 0.60 and 0.59 x 4 nu/R^2 (R = 15, 30); "
-               "the block in the same state has a shear viscosity 0.78 eta in the mode's "
+                "at R = 15, 2.68 at R = 30, 3.06 at R = 40; the model 2.08, 2.77, 3.14), and "
+                "the elastic term grows against capillarity with R",
+    "damping": "issue 15 not met: the discs decay at 0.60, 0.59, 0.60 x 4 nu/R^2 (R = 15, 30, "
+               "40); the block in the same state has a shear viscosity 0.78 eta in the mode's "
                "strain (shear_modulus.shear_wave's stress fit), which accounts for part of it"}
 
 
@@ -119,8 +121,8 @@ def test_issue_targets_on_the_large_disc(discs, r0, target):
         assert abs(d["fit"]["gamma"] / d["gamma_visc"] - 1) <= oscillation.TARGET_DAMPING
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15 not met: through R = 15 and 30 the ratio "
-                   "extrapolates to 3.37 at 1/R -> 0 (the elastic term of the lattice's C')")
+@pytest.mark.xfail(strict=True, reason="issue 15 not met: through R = 15, 30 and 40 the ratio "
+                   "extrapolates to 3.53 at 1/R -> 0 (the elastic term of the lattice's C')")
 def test_the_ratio_extrapolates_to_rayleigh(discs):
     R = [discs[r0]["R"] for r0 in RADII]
     ext = asf.extrapolate_inverse_radius(R, [discs[r0]["ratio"] for r0 in RADII],
