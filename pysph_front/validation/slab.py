@@ -60,13 +60,13 @@ RHO_TOL = 0.01
 #: standard one within THICK_TOL (the bulk's share removed); None: not run
 THICK = {"quick": {2: 40, 3: None}, "full": {2: 60, 3: 48}}
 THICK_TOL = 0.01
-#: the full report's Laplace fits (report/README.md, 2026-12-16), used when
+#: the full report's Laplace fits (report/README.md, 2026-12-25), used when
 #: this report has none: (sigma, error), with a free intercept p0
-SIGMA_LAPLACE_REPORT = {2: (2.32, 0.11), 3: (2.51, 0.13)}
+SIGMA_LAPLACE_REPORT = {2: (2.28, 0.13), 3: (2.46, 0.16)}
 #: the same report's drops (its laplace tables: R, dp, dp error) fitted with
 #: the planar limit held, dp = (d - 1) sigma / R (analysis.surface.
 #: laplace_fit_planar; tests/python/test_validation_slab.py refits them)
-SIGMA_LAPLACE_PLANAR_REPORT = {2: (2.102, 0.044), 3: (2.195, 0.022)}
+SIGMA_LAPLACE_PLANAR_REPORT = {2: (2.105, 0.048), 3: (2.209, 0.023)}
 
 
 def laplace_sigma(dim, mode=None, out_dir=None, planar=True):
@@ -92,7 +92,7 @@ def laplace_sigma(dim, mode=None, out_dir=None, planar=True):
         except (OSError, KeyError, TypeError, ValueError):
             pass
     sig, err = (SIGMA_LAPLACE_PLANAR_REPORT if planar else SIGMA_LAPLACE_REPORT)[dim]
-    return sig, err, f"the full report's Laplace {what} (2026-12-16)"
+    return sig, err, f"the full report's Laplace {what} (2026-12-25)"
 
 
 def slab_sample(sim, dim):

@@ -4,10 +4,11 @@ lattice bulk's share) against the Laplace law's planar limit, the same
 sigma from a slab of twice the rows, the liquid density against the
 binodal, no vapour.
 
-Measured (session 6; the Laplace drops of the full report of 2026-12-16
-refitted with p0 = 0: 2D 2.102 +- 0.044, 3D 2.195 +- 0.022): 2D sigma =
-2.109 (plain integral 2.024: the bulk's p_N - p_T = -0.0078 x the thickness),
-60 rows 2.109 (plain 1.934); 3D 2.268 +- 0.003 (plain 2.393; +3.3%), 48
+Measured (session 6; against the Laplace drops of the full report of
+2026-12-25 refitted with p0 = 0: 2D 2.105 +- 0.048, 3D 2.209 +- 0.023): 2D
+sigma = 2.109 (plain integral 2.024: the bulk's p_N - p_T = -0.0078 x the
+thickness), 60 rows 2.109 (plain 1.934); 3D 2.268 +- 0.003 (plain 2.393;
++2.7%), 48
 rows 2.299 +- 0.013 (plain 2.484: +1.3% where the plain integral moves by
 +3.8%, the thick slab still breathing across).  The runs are
 deterministic at a fixed thread count, so the expected failure is strict.
