@@ -52,11 +52,15 @@ LIBSPH_OBJECTS = re.compile(r"(_libsph|libsph)")
 def self_cost_by_object(path):
     """{object file: self instructions} from a callgrind output file (its
     name compression: 'ob=(id) name' defines, 'ob=(id)' refers; the cost
-    line after 'calls=' is the call's inclusive cost, not self cost)."""
-    names, cost, ob, after_call = {}, {}, "?", False
+    line after 'calls=' is the call's inclusive cost, not self cost),
+    checked against the file's own 'totals:' line."""
+    names, cost, ob, after_call, totals = {}, {}, "?", False, None
     with open(path, errors="replace") as f:
         for line in f:
             c = line[:1]
+            if line.startswith("totals:"):
+                totals = int(line.split()[1])
+                continue
             if c.isdigit() or c in "+-*":
                 if after_call:
                     after_call = False
@@ -78,6 +82,9 @@ def self_cost_by_object(path):
                     names[m.group(1)] = m.group(2)
             elif line.startswith("calls="):
                 after_call = True
+    if totals is not None and sum(cost.values()) != totals:  # the parse must account for all
+        raise SystemExit(f"bench_mpi_work: {path}: the self costs add up to "
+                         f"{sum(cost.values())}, callgrind's totals say {totals}")
     return cost
 
 
