@@ -130,7 +130,7 @@ def test_rayleigh_2d_period_against_cases(oscillation2d, k):
 
 
 @pytest.mark.xfail(strict=True, reason="2D Rayleigh not met: the formed 2D drops oscillate "
-                   "20-60% faster than omega_Rayleigh, an elastic response of the particle "
+                   "13-53% faster than omega_Rayleigh (planar-limit sigma), an elastic response of the particle "
                    "packing (a square lattice: C' = 0.24 measured in a periodic block, with each "
                    "drop's lattice orientations omega^2 = omega_R^2 + omega_G^2 explains R = 8.4 "
                    "to 16.8: the report's shear_modulus section); nothing measured at fixed "
