@@ -18,8 +18,8 @@ Measured (one thread; the 30^3 kick on two):
 
 The ratio grows with R, as in 2D: the formed drops respond as elastic
 solids (shear_modulus section), so the extrapolation to 1/R -> 0 does not
-reach 1 (through all six: 1.71 +- 0.08; issue 15's 3% target: missed), and Lamb's rate within 10% holds
-only at R = 5-6.  With $SPH_SURFACE_CACHE a report's work/_surface_drops the
+reach 1 (through all six: 1.71 +- 0.08; issue 15's 3%: missed), and Lamb's
+rate within 10% holds only at R = 5-6.  With $SPH_SURFACE_CACHE a report's work/_surface_drops the
 formed drops and kicked records are read back (their names carry hashes of
 the whole set-up, and the Laplace fit comes from the report's
 work/laplace/ when $SPH_SURFACE_CACHE's folder has one); fresh, about

@@ -130,10 +130,11 @@ def test_rayleigh_2d_period_against_cases(oscillation2d, k):
 
 
 @pytest.mark.xfail(strict=True, reason="2D Rayleigh not met: the formed 2D drops oscillate "
-                   "13-53% faster than omega_Rayleigh (planar-limit sigma), an elastic response of the particle "
-                   "packing (a square lattice: C' = 0.24 measured in a periodic block, with each "
-                   "drop's lattice orientations omega^2 = omega_R^2 + omega_G^2 explains R = 8.4 "
-                   "to 16.8: the report's shear_modulus section); nothing measured at fixed "
+                   "13-53% faster than omega_Rayleigh (planar-limit sigma), an elastic response "
+                   "of the particle packing (a square lattice: C' = 0.24 measured in a periodic "
+                   "block, with each drop's lattice orientations omega^2 = omega_R^2 + "
+                   "omega_G^2 explains R = 8.4 to 16.8: the report's shear_modulus section); "
+                   "nothing measured at fixed "
                    "physics takes G to zero, particle shifting (G unchanged at A = 3, 12) and "
                    "amorphous starts relaxed by shifting (G = 0.21, 0.29) included (issue 15)")
 @pytest.mark.parametrize("k", range(len(BLOCKS_OSC)))
