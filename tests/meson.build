@@ -188,22 +188,18 @@ if have_mpi
          args: ['-P', files('mpi/test_mpi_snapio.py'), mpirun, mpi_snapio_exe],
          env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
          is_parallel: false)
-    # tools/bench --mpi and tools/scaling_model.py on a 10^3 block
-    test('mpi_bench', python,
-         args: ['-P', files('mpi/test_mpi_bench.py'), meson.project_build_root()],
-         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
-         is_parallel: false)
-    # tools/bench_overlap.py (option halo_overlap off against on) on a 10^3 block
-    test('mpi_bench_overlap', python,
-         args: ['-P', files('mpi/test_mpi_bench_overlap.py'), meson.project_build_root()],
-         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 600,
-         is_parallel: false)
-    # tools/bench_mpi_work.py (instructions under callgrind, serial against 2
-    # processes) on a 10^3 block
-    test('mpi_bench_work', python,
-         args: ['-P', files('mpi/test_mpi_bench_work.py'), meson.project_build_root()],
-         env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: 900,
-         is_parallel: false)
+    # the benchmarks' tools on a 10^3 block: tools/bench --mpi and
+    # tools/scaling_model.py (mpi_bench), tools/bench_overlap.py (option
+    # halo_overlap off against on), tools/bench_mpi_work.py (instructions
+    # under callgrind, serial against 2 processes): name, script, timeout
+    foreach t : [['mpi_bench', 'test_mpi_bench.py', 600],
+                 ['mpi_bench_overlap', 'test_mpi_bench_overlap.py', 600],
+                 ['mpi_bench_work', 'test_mpi_bench_work.py', 900]]
+      test(t[0], python,
+           args: ['-P', files('mpi' / t[1]), meson.project_build_root()],
+           env: mpi_cli_env, depends: pysph_build_tree, suite: 'mpi', timeout: t[2],
+           is_parallel: false)
+    endforeach
     # the case collision3d (two 3D drops of 1e5 particles each, for MPI),
     # its drops shrunk to radius 3 (406 particles): 2 processes as serial
     test('mpi_cli_collision3d_2', python,

@@ -73,15 +73,21 @@ def core_pressures(sim, st):
             for f in CORE_RADII]
 
 
+def relax_stages(t_relax):
+    """t_relax (a time, or increasing times) as a list of stage end times."""
+    stages = [float(t) for t in (t_relax if isinstance(t_relax, (tuple, list)) else [t_relax])]
+    if any(b <= a for a, b in zip(stages, stages[1:])):
+        raise ValueError(f"t_relax stages must increase, got {stages}")
+    return stages
+
+
 def relaxed_disc(case, dim, radius, state, t_relax, cache=None):
     """The disc of disc_start relaxed to t_relax, a time or increasing
     times: each stage continues the one before and is its own entry of
     ``cache`` (its key hashes the state it starts from), so a disc relaxed
     further than before reuses the shorter relaxation instead of repeating
     it.  Returns (sim, the last stage's path or None)."""
-    stages = [float(t) for t in (t_relax if isinstance(t_relax, (tuple, list)) else [t_relax])]
-    if any(b <= a for a, b in zip(stages, stages[1:])):
-        raise ValueError(f"t_relax stages must increase, got {stages}")
+    stages = relax_stages(t_relax)
     sim = disc_start(case, dim, radius, state)
     sim, path = run_cached(sim, f"disc{radius:g}", stages[0], cache)
     for t in stages[1:]:
@@ -98,7 +104,7 @@ def settled_disc(case, dim, radius, state, t_relax, t_window, cache=None):
     |R(end) - R(start)| / R, the kinetic energy per particle, and settled
     (both below their bounds)."""
     sim, path = relaxed_disc(case, dim, radius, state, t_relax, cache)
-    t_relax = float(t_relax[-1] if isinstance(t_relax, (tuple, list)) else t_relax)
+    t_relax = relax_stages(t_relax)[-1]
     try:
         with_stress(sim)
         st0 = bulk_state(sim)
